@@ -1,0 +1,63 @@
+"""Small validators shared by every layer; they raise motovert errors in physics language."""
+
+import math
+from numbers import Real
+
+import numpy as np
+
+from motovert.errors import InputError, ParameterError
+
+__all__ = ["check_real", "check_positive", "check_nonnegative", "check_choice"]
+
+
+def _describe(name, label):
+    return f"{label} {name}" if label else name
+
+
+def check_real(value, name, unit, *, label="", error=ParameterError):
+    """Return ``value`` as a float, or raise if it is not a finite real number.
+
+    Parameters
+    ----------
+    value : object
+        The value to check.
+    name : str
+        Its symbol, e.g. ``"k_sf"``.
+    unit : str
+        Its unit, e.g. ``"N/m"``; printed in brackets.
+    label : str, optional
+        Words in front of the name, e.g. ``"front suspension stiffness"``.
+    error : type, optional
+        The exception class to raise (default :class:`ParameterError`).
+    """
+    who = _describe(name, label)
+    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        raise error(f"{who} must be a real number [{unit}], got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise error(f"{who} must be finite [{unit}], got {value}")
+    return value
+
+
+def check_positive(value, name, unit, *, label="", error=ParameterError):
+    """Return ``value`` as a float if it is finite and > 0, else raise (see :func:`check_real`)."""
+    value = check_real(value, name, unit, label=label, error=error)
+    if value <= 0:
+        raise error(f"{_describe(name, label)} must be > 0 [{unit}], got {value}")
+    return value
+
+
+def check_nonnegative(value, name, unit, *, label="", error=ParameterError):
+    """Return ``value`` as a float if it is finite and >= 0, else raise (see :func:`check_real`)."""
+    value = check_real(value, name, unit, label=label, error=error)
+    if value < 0:
+        raise error(f"{_describe(name, label)} must be >= 0 [{unit}], got {value}")
+    return value
+
+
+def check_choice(value, name, choices, *, error=InputError):
+    """Return ``value`` if it is one of ``choices``, else raise listing the valid ones."""
+    if value not in choices:
+        valid = ", ".join(repr(c) for c in choices)
+        raise error(f"unknown {name} {value!r}; valid: {valid}")
+    return value
