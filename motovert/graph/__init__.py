@@ -1,0 +1,28 @@
+"""The linear-graph engine: elements, topology, formulation, linearisation.
+
+Pure sympy and numpy: importing it never imports python-control or matplotlib.
+"""
+
+from motovert.graph.elements import (
+    ELEMENT_TYPES,
+    Body,
+    Damper,
+    Element,
+    ForceDriver,
+    Mass,
+    MotionDriver,
+    RigidArm,
+    Spring,
+    SpringDamper,
+    Tire,
+)
+from motovert.graph.formulation import EquationsOfMotion, Signals, formulate
+from motovert.graph.linear import LinearModel, NumericModel, lambdify_array
+from motovert.graph.statics import solve_preloads
+from motovert.graph.topology import LinearGraph, Tree
+
+__all__ = [
+    "ELEMENT_TYPES", "Body", "Damper", "Element", "ForceDriver", "Mass", "MotionDriver",
+    "RigidArm", "Spring", "SpringDamper", "Tire", "EquationsOfMotion", "Signals", "formulate",
+    "LinearModel", "NumericModel", "lambdify_array", "solve_preloads", "LinearGraph", "Tree",
+]

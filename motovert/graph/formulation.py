@@ -1,0 +1,329 @@
+"""From a linear graph to symbolic equations of motion (the branch formulation).
+
+The method of the paper's Section 5, made general:
+
+1. choose a tree (:meth:`LinearGraph.tree`): motion drivers, masses and rigid
+   arms are branches, force drivers chords;
+2. the *primary* variables are the across variables of the tree branches: a
+   motion driver's is its prescribed input, a rigid arm's follows from its body's
+   pitch, every other branch's is a generalised coordinate ``q``; each rigid body
+   adds its pitch angle;
+3. the **circuit equations** give every chord's across variable from the
+   branches', ``x_c = B x_b``; the chords' **terminal equations** then give their
+   through variables (forces) ``g_c``;
+4. the **cutset equation** of each coordinate branch, ``g_b + sum_c B[c, b] g_c = 0``
+   with ``g_b`` from the branch's terminal equation, is one equation of motion; the
+   rotational cutset of each body, ``-I theta'' - sum_arms g_arm lever(theta) = 0``
+   with the arm forces from their own cutsets, is another.
+
+The equations are exact (nonlinear in the pitch through sin and cos) and are
+returned as residuals ``R(q'', q', q, inputs) = 0`` with ``R = M(q) q'' - f``.
+"""
+
+from dataclasses import dataclass
+
+import sympy as sp
+from sympy.physics.vector import dynamicsymbols, vlatex
+
+from motovert.errors import GraphError
+from motovert.graph.elements import Body, ForceDriver, Mass, MotionDriver, RigidArm
+
+__all__ = ["formulate", "EquationsOfMotion", "Signals"]
+
+#: The time symbol of every equation (that of ``sympy.physics.vector.dynamicsymbols``).
+t = dynamicsymbols._t
+
+
+@dataclass(frozen=True)
+class Signals:
+    """Plain-symbol names of the coordinates and inputs and their derivatives.
+
+    Attributes
+    ----------
+    q, qd, qdd : list of sympy.Symbol
+        Coordinates (heights [m], angles [rad]) and their first and second time
+        derivatives, named ``<q>``, ``<q>_dot``, ``<q>_ddot``.
+    road, road_vel : list of sympy.Symbol
+        Motion-driver inputs (displacement [m]) and their velocities ``<r>_dot`` [m/s].
+    force : list of sympy.Symbol
+        Force-driver inputs [N].
+    """
+
+    q: list
+    qd: list
+    qdd: list
+    road: list
+    road_vel: list
+    force: list
+
+    @property
+    def inputs(self):
+        """All input symbols: road displacements, road velocities, forces."""
+        return [*self.road, *self.road_vel, *self.force]
+
+
+class EquationsOfMotion:
+    """Symbolic equations of motion generated from a linear graph.
+
+    Do not build directly: use :func:`formulate`.
+
+    Attributes
+    ----------
+    graph : LinearGraph
+    tree : Tree
+    coordinates : list of str
+        Generalised coordinates, in equation order.
+    signals : Signals
+        Plain symbols of coordinates, inputs and derivatives.
+    residuals : sympy.Matrix
+        ``R`` with ``R = 0`` the equations of motion, in plain symbols.
+    across, through : dict of str -> sympy.Expr
+        Every edge's across variable [m] and through variable [N] (force on its
+        head; for the drivers and arms, from the cutset equations), in plain symbols.
+    terminal_equations : dict of str -> sympy.Eq
+        The terminal equation of every edge, as used.
+    parameters : list of sympy.Symbol
+        The free parameter symbols, sorted by name.
+    """
+
+    def __init__(self, graph, tree, coordinates, signals, residuals, across, through,
+                 terminal_equations, height, plain):
+        self.graph = graph
+        self.tree = tree
+        self.coordinates = coordinates
+        self.signals = signals
+        self.residuals = residuals
+        self.across = across
+        self.through = through
+        self.terminal_equations = terminal_equations
+        self.height = height
+        self._plain = plain
+        known = {*signals.q, *signals.qd, *signals.qdd, *signals.inputs}
+        free = set().union(*(r.free_symbols for r in residuals)) - known
+        free |= {s for g in through.values() for s in g.free_symbols} - known
+        self.parameters = sorted(free, key=lambda s: s.name)
+
+    def substitute(self, mapping):
+        """A copy with parameter symbols replaced, e.g. by :func:`solve_preloads`' result."""
+        sub = {sp.sympify(k): sp.sympify(v) for k, v in mapping.items()}
+        return EquationsOfMotion(
+            self.graph, self.tree, self.coordinates, self.signals, self.residuals.xreplace(sub),
+            {k: v.xreplace(sub) for k, v in self.across.items()},
+            {k: v.xreplace(sub) for k, v in self.through.items()},
+            {k: v.xreplace(sub) for k, v in self.terminal_equations.items()},
+            {k: v.xreplace(sub) for k, v in self.height.items()}, self._plain)
+
+    # -- the nonlinear form ---------------------------------------------------------------
+    @property
+    def mass_matrix(self):
+        """``M(q)`` [kg, kg m, kg m^2] of ``M(q) q'' = f(q, q', inputs)``."""
+        return self.residuals.jacobian(self.signals.qdd)
+
+    @property
+    def forcing(self):
+        """``f(q, q', inputs)`` of ``M(q) q'' = f``."""
+        zero = dict.fromkeys(self.signals.qdd, 0)
+        return -self.residuals.xreplace(zero)
+
+    def linearize(self):
+        """Linearise about the static equilibrium: a :class:`~motovert.graph.LinearModel`."""
+        from motovert.graph.linear import LinearModel
+
+        return LinearModel(self)
+
+    # -- printing -------------------------------------------------------------------------
+    def _timed(self, expr):
+        """Rewrite plain symbols as functions of time for printing with dots."""
+        return sp.sympify(expr).xreplace(self._plain)
+
+    def equations(self):
+        """The equations of motion as ``sympy.Eq(M q'' row, f row)``, functions of time."""
+        lhs = self.mass_matrix * sp.Matrix(self.signals.qdd)
+        rhs = self.forcing
+        return [sp.Eq(self._timed(sp.expand(lhs[i])), self._timed(rhs[i]))
+                for i in range(len(self.coordinates))]
+
+    def latex(self):
+        """The equations of motion as LaTeX, one ``\\\\``-separated line per coordinate."""
+        return " \\\\\n".join(vlatex(eq) for eq in self.equations())
+
+    def __str__(self):
+        lines = [f"equations of motion of {self.graph.name or 'the graph'} "
+                 f"(coordinates {', '.join(self.coordinates)}):"]
+        lines += [f"  {eq.lhs} = {eq.rhs}" for eq in self.equations()]
+        return "\n".join(lines)
+
+
+def _coordinate_name(edge):
+    if isinstance(edge, Mass) and edge.coordinate:
+        return edge.coordinate
+    if isinstance(edge, Mass):
+        return f"z_{edge.head}"
+    return f"x_{edge.name}"
+
+
+def _order(names, coordinate_order):
+    if coordinate_order is None:
+        return names
+    wanted = list(coordinate_order)
+    if sorted(wanted) != sorted(names):
+        raise GraphError(f"coordinate_order {wanted} must be a permutation of {names}")
+    return wanted
+
+
+def formulate(graph, tree=None, coordinate_order=None):
+    """Generate the equations of motion of a linear graph.
+
+    Parameters
+    ----------
+    graph : LinearGraph
+        The system.
+    tree : iterable of str, optional
+        Edge names to use as tree branches; chosen automatically by default.
+    coordinate_order : iterable of str, optional
+        A permutation of the coordinate names giving the equation order.
+
+    Returns
+    -------
+    EquationsOfMotion
+
+    Raises
+    ------
+    GraphError
+        For a graph that cannot be formulated (see :meth:`LinearGraph.validate`).
+
+    Examples
+    --------
+    >>> from motovert.graph import LinearGraph, Mass, SpringDamper, MotionDriver, formulate
+    >>> import sympy as sp
+    >>> m, k, c = sp.symbols("m k c")
+    >>> g = LinearGraph("Q", nodes=["A", "R"])
+    >>> _ = g.add(MotionDriver("N", "Q", "R", input="r")).add(SpringDamper("K", "R", "A", k=k, c=c))
+    >>> _ = g.add(Mass("M", "Q", "A", m=m, coordinate="z"))
+    >>> formulate(g).linearize().K
+    Matrix([[k]])
+    """
+    tr = graph.tree(tree)
+    branches, chords = tr.branches, tr.chords
+    bodies = graph.bodies
+
+    coordinate_of = {b.name: _coordinate_name(b) for b in branches
+                     if not isinstance(b, (MotionDriver, RigidArm))}
+    names = []
+    for b in branches:
+        if b.name in coordinate_of:
+            names.append(coordinate_of[b.name])
+            if isinstance(b, Body):
+                names.append(b.angle)
+    for body in bodies.values():
+        if body.angle not in names:
+            names.append(body.angle)
+    if len(set(names)) != len(names):
+        raise GraphError(f"two coordinates share a name: {names}")
+    names = _order(names, coordinate_order)
+
+    timed = {n: sp.Function(n)(t) for n in names}
+    road_names = [b.input for b in branches if isinstance(b, MotionDriver)]
+    force_names = [c.input for c in chords if isinstance(c, ForceDriver) and c.input]
+    dupes = sorted({n for n in road_names + force_names if (road_names + force_names).count(n) > 1})
+    if dupes or set(road_names + force_names) & set(names):
+        raise GraphError(f"input names must be unique and differ from coordinates: "
+                         f"{dupes or sorted(set(road_names + force_names) & set(names))}")
+    roads = {n: sp.Function(n)(t) for n in road_names}
+    forces = {n: sp.Function(n)(t) for n in force_names}
+
+    # Branch across variables: coordinates, prescribed inputs, rigid-arm kinematics.
+    x_branch = []
+    for b in branches:
+        if isinstance(b, MotionDriver):
+            x_branch.append(roads[b.input])
+        elif isinstance(b, RigidArm):
+            x_branch.append(b.across(timed[bodies[b.body].angle]))
+        else:
+            x_branch.append(timed[coordinate_of[b.name]])
+    x_branch = sp.Matrix(x_branch)
+
+    # Circuit equations give the chords' across variables; terminal equations their forces.
+    circuit = sp.Matrix(tr.circuit_matrix())
+    x_chord = circuit * x_branch if chords else sp.zeros(0, 1)
+    g_chord, terminal = [], {}
+    for c, x in zip(chords, x_chord, strict=True):
+        if isinstance(c, ForceDriver):
+            g = c.value + (forces[c.input] if c.input else 0)
+        else:
+            g = c.force(x, x.diff(t), x.diff(t, 2))
+        g_chord.append(g)
+        terminal[c.name] = sp.Eq(sp.Symbol(f"g_{c.name}"), g)
+    g_chord = sp.Matrix(g_chord)
+
+    # Cutset equations give every branch's through variable from the chords'.
+    g_cutset = -(circuit.T * g_chord) if chords else sp.zeros(len(branches), 1)
+    residual_of, through, across = {}, {}, {}
+    for j, b in enumerate(branches):
+        x = x_branch[j]
+        across[b.name] = x
+        through[b.name] = g_cutset[j]
+        if b.name in coordinate_of:
+            own = b.force(x, x.diff(t), x.diff(t, 2))
+            terminal[b.name] = sp.Eq(sp.Symbol(f"g_{b.name}"), own)
+            residual_of[coordinate_of[b.name]] = -(own - g_cutset[j])
+        elif isinstance(b, RigidArm):
+            terminal[b.name] = sp.Eq(sp.Symbol(f"x_{b.name}"), x)
+        else:
+            terminal[b.name] = sp.Eq(sp.Symbol(f"x_{b.name}"), x)
+    for c, x, g in zip(chords, x_chord, g_chord, strict=True):
+        across[c.name], through[c.name] = x, g
+
+    # Rotational cutset of each body: inertia torque plus the torques of its arms.
+    for body in bodies.values():
+        theta = timed[body.angle]
+        arm_torque = sum((through[a.name] * a.lever(theta) for a in branches
+                          if isinstance(a, RigidArm) and a.body == body.name), sp.Integer(0))
+        residual_of[body.angle] = -(body.torque(theta.diff(t, 2)) - arm_torque)
+        terminal[f"{body.name}:rotation"] = sp.Eq(sp.Symbol(f"T_{body.name}"),
+                                                  body.torque(theta.diff(t, 2)))
+
+    # Heights of all nodes from the tree paths.
+    paths = tr.path_matrix()
+    height = {node: sum((int(paths[i, j]) * x_branch[j] for j in range(len(branches))
+                         if paths[i, j]), sp.Integer(0))
+              for i, node in enumerate(graph.nodes)}
+
+    signals, to_plain, plain = _plain_symbols(names, timed, roads, forces)
+    residuals = sp.Matrix([residual_of[n] for n in names]).xreplace(to_plain)
+    eom = EquationsOfMotion(
+        graph, tr, names, signals, residuals,
+        {k: v.xreplace(to_plain) for k, v in across.items()},
+        {k: sp.sympify(v).xreplace(to_plain) for k, v in through.items()},
+        terminal,
+        {k: sp.sympify(v).xreplace(to_plain) for k, v in height.items()},
+        plain,
+    )
+    clash = {p.name for p in eom.parameters} & {s.name for s in [*signals.q, *signals.inputs]}
+    if clash:
+        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input names")
+    return eom
+
+
+def _plain_symbols(names, timed, roads, forces):
+    """Map functions of time and their derivatives to plain symbols (highest order first)."""
+    q = [sp.Symbol(n) for n in names]
+    qd = [sp.Symbol(f"{n}_dot") for n in names]
+    qdd = [sp.Symbol(f"{n}_ddot") for n in names]
+    road = [sp.Symbol(n) for n in roads]
+    road_vel = [sp.Symbol(f"{n}_dot") for n in roads]
+    force = [sp.Symbol(n) for n in forces]
+    to_plain = {}
+    for n, s, sd, sdd in zip(names, q, qd, qdd, strict=True):
+        f = timed[n]
+        to_plain[f.diff(t, 2)] = sdd
+        to_plain[f.diff(t)] = sd
+        to_plain[f] = s
+    for (n, f), s, sd in zip(roads.items(), road, road_vel, strict=True):
+        to_plain[f.diff(t, 2)] = sp.Symbol(f"{n}_ddot")
+        to_plain[f.diff(t)] = sd
+        to_plain[f] = s
+    for f, s in zip(forces.values(), force, strict=True):
+        to_plain[f] = s
+    plain = {v: k for k, v in to_plain.items()}
+    return Signals(q, qd, qdd, road, road_vel, force), to_plain, plain

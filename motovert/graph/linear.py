@@ -1,0 +1,318 @@
+"""Linearisation of the equations of motion and their fast numeric evaluation.
+
+:class:`LinearModel` holds, symbolically, the linearised equations
+
+    M q'' + C q' + K q = E_road r + E_road_vel r' + E_force u
+
+about an operating point.  Symbolic properties (``M``, ``C``, ...) are taken at
+the reference configuration q = 0, which is the static equilibrium when the
+springs' preloads carry the weight (the model zoo builds its graphs that way;
+``static_residual`` is then zero).  :meth:`LinearModel.evaluate` turns a set of
+parameter values (or arrays of many sets at once) into numbers through
+functions lambdified once per model, and linearises about the *numerically*
+solved static equilibrium, so graphs without balancing preloads are exact too.
+"""
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import sympy as sp
+
+from motovert.errors import ConvergenceError, GraphError, ParameterError
+from motovert.graph.elements import Body, Mass, RigidArm
+
+__all__ = ["LinearModel", "NumericModel", "lambdify_array"]
+
+
+def lambdify_array(args, exprs):
+    """Lambdify a sympy Matrix (or list) into a broadcasting numpy function.
+
+    Returns ``f(*values) -> ndarray`` of shape ``broadcast(values).shape + matrix.shape``;
+    constant entries are broadcast too (plain ``lambdify`` would leave them scalar).
+    """
+    matrix = sp.Matrix(exprs)
+    shape = matrix.shape
+    flat = list(matrix)
+    raw = sp.lambdify(args, flat, modules="numpy", cse=True)
+
+    def evaluate(*values):
+        entries = np.broadcast_arrays(*raw(*values), *values) if values else raw()
+        entries = entries[: len(flat)]
+        out = np.stack([np.asarray(e, dtype=float) for e in entries], axis=-1)
+        return out.reshape(out.shape[:-1] + shape)
+
+    return evaluate
+
+
+@dataclass(frozen=True)
+class NumericModel:
+    """Numeric linear model for one parameter set or a batch of them.
+
+    Arrays carry leading batch dimensions when the parameters were arrays.
+
+    Attributes
+    ----------
+    M, C, K : ndarray, shape (..., n, n)
+        Mass [kg, kg m^2], damping [N s/m] and stiffness [N/m] matrices.
+    E_road, E_road_vel, E_force : ndarray, shape (..., n, m)
+        Input maps of road displacement [m], road velocity [m/s] and force [N].
+    q_eq : ndarray, shape (..., n)
+        Static equilibrium (sag) from the reference configuration [m, rad].
+    static_forces : dict of str -> ndarray
+        Through variable of every edge at the static equilibrium [N]: spring and
+        tyre loads, the ground reactions of the motion drivers.
+    coordinates, road_inputs, force_inputs : list of str
+    values : dict of str -> ndarray
+        The parameter values used.
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    E_road: np.ndarray
+    E_road_vel: np.ndarray
+    E_force: np.ndarray
+    q_eq: np.ndarray
+    static_forces: dict
+    coordinates: list
+    road_inputs: list
+    force_inputs: list
+    values: dict = field(repr=False)
+
+
+class LinearModel:
+    """Linearised equations of motion of a graph; build with ``EquationsOfMotion.linearize()``.
+
+    Attributes
+    ----------
+    eom : EquationsOfMotion
+    """
+
+    def __init__(self, eom):
+        self.eom = eom
+        s = eom.signals
+        self._q, self._states = s.q, [*s.q, *s.qd, *s.qdd]
+        self._zero_motion = {**dict.fromkeys(s.qd, 0), **dict.fromkeys(s.qdd, 0),
+                             **dict.fromkeys(s.inputs, 0)}
+        self._check_masses()
+
+    # -- symbolic ---------------------------------------------------------------------------
+    def _at(self, exprs, point):
+        return sp.Matrix(exprs).xreplace({**self._zero_motion, **point})
+
+    @property
+    def _reference(self):
+        return dict.fromkeys(self._q, 0)
+
+    def jacobian(self, wrt, point=None):
+        """``dR/d(wrt)`` at an operating point (default the reference configuration)."""
+        point = self._reference if point is None else point
+        return self._at(self.eom.residuals.jacobian(wrt), point)
+
+    @cached_property
+    def M(self):
+        """Mass matrix [kg, kg m, kg m^2] at the reference configuration (sympy)."""
+        return self.jacobian(self.eom.signals.qdd)
+
+    @cached_property
+    def C(self):
+        """Damping matrix [N s/m, N s, N m s] at the reference configuration (sympy)."""
+        return self.jacobian(self.eom.signals.qd)
+
+    @cached_property
+    def K(self):
+        """Stiffness matrix [N/m, N, N m] at the reference configuration (sympy)."""
+        return self.jacobian(self.eom.signals.q)
+
+    @cached_property
+    def E_road(self):
+        """Road-displacement input map (sympy)."""
+        return -self.jacobian(self.eom.signals.road)
+
+    @cached_property
+    def E_road_vel(self):
+        """Road-velocity input map (sympy); non-zero only with tyre damping."""
+        return -self.jacobian(self.eom.signals.road_vel)
+
+    @cached_property
+    def E_force(self):
+        """Force input map (sympy)."""
+        return -self.jacobian(self.eom.signals.force)
+
+    @cached_property
+    def static_residual(self):
+        """``-R`` at rest in the reference configuration: zero iff it is the equilibrium."""
+        return -self._at(self.eom.residuals, self._reference).applyfunc(sp.simplify)
+
+    def output(self, expr, point=None):
+        """Linearise any expression of the signals into its rows.
+
+        Returns a dict with keys ``q, qd, qdd, road, road_vel, force`` of sympy
+        row matrices: ``y ~ y0 + sum(row * signal)``.
+        """
+        s = self.eom.signals
+        point = self._reference if point is None else point
+        expr = sp.Matrix([expr])
+        return {key: self._at(expr.jacobian(getattr(s, key)), point)
+                for key in ("q", "qd", "qdd", "road", "road_vel", "force")}
+
+    def latex(self):
+        """The linear equations ``M q'' + C q' + K q = ...`` as LaTeX."""
+        s = self.eom.signals
+        q = sp.Matrix(s.q)
+        lhs = (sp.latex(self.M) + sp.latex(sp.Matrix(s.qdd)) + " + " + sp.latex(self.C)
+               + sp.latex(sp.Matrix(s.qd)) + " + " + sp.latex(self.K) + sp.latex(q))
+        rhs = [sp.latex(E) + sp.latex(sp.Matrix(v)) for E, v in (
+            (self.E_road, s.road), (self.E_road_vel, s.road_vel), (self.E_force, s.force)) if v]
+        return lhs + " = " + (" + ".join(rhs) if rhs else "0")
+
+    def __str__(self):
+        return "\n".join(f"{name} = {getattr(self, name)}" for name in
+                         ("M", "C", "K", "E_road", "E_road_vel", "E_force"))
+
+    # -- checks -----------------------------------------------------------------------------
+    def _check_masses(self):
+        """Every coordinate must carry inertia, or M is singular (a massless node)."""
+        rng = np.random.default_rng(0)
+        values = {p: rng.uniform(1.0, 2.0) for p in self.eom.parameters}
+        M = np.array(self.M.xreplace(values).evalf(), dtype=float)
+        if M.size and np.linalg.matrix_rank(M) < M.shape[0]:
+            bare = [n for n, row in zip(self.eom.coordinates, M, strict=True) if not row.any()]
+            raise GraphError("the mass matrix is singular: coordinate(s) "
+                             f"{', '.join(bare) or 'a combination'} carry no inertia (a node "
+                             "without mass between springs or dampers); add a mass")
+
+    # -- numeric ----------------------------------------------------------------------------
+    @cached_property
+    def _numeric(self):
+        """Everything lambdified once: matrices as functions of (parameters, q_op)."""
+        s = self.eom.signals
+        args = [*self.eom.parameters, *s.q]
+        at_rest = self.eom.residuals.xreplace(self._zero_motion)
+        static = {n: sp.sympify(g).xreplace(self._zero_motion)
+                  for n, g in self.eom.through.items()}
+        checks = self._parameter_checks()
+        return {
+            "matrices": [lambdify_array(args, self.eom.residuals.jacobian(v).xreplace(
+                self._zero_motion)) for v in (s.qdd, s.qd, s.q)] if s.q else None,
+            "inputs": {k: lambdify_array(args, -self.eom.residuals.jacobian(v).xreplace(
+                self._zero_motion)) for k, v in (("road", s.road), ("road_vel", s.road_vel),
+                                                 ("force", s.force)) if v},
+            "residual": lambdify_array(args, at_rest),
+            "stiffness": lambdify_array(args, at_rest.jacobian(s.q)),
+            "static": (list(static), lambdify_array(args, list(static.values()))),
+            "checks": (checks, lambdify_array(self.eom.parameters, [c[0] for c in checks])
+                       if checks else None),
+            "balanced": all(sp.simplify(r) == 0 for r in self.static_residual),
+        }
+
+    def _parameter_checks(self):
+        """(expression, description, unit, strict) for every physical parameter of the graph."""
+        checks = []
+        for e in self.eom.graph.edges:
+            if isinstance(e, Mass):
+                checks.append((e.m, f"mass m of {e.name!r}", "kg", True))
+            if isinstance(e, Body):
+                checks.append((e.I, f"pitch inertia I of {e.name!r}", "kg m^2", True))
+            for attr, word, unit in (("k", "stiffness k", "N/m"), ("c", "damping c", "N s/m")):
+                if hasattr(e, attr) and not isinstance(e, RigidArm):
+                    checks.append((getattr(e, attr), f"{word} of {e.name!r}", unit, False))
+        return [c for c in checks if not sp.sympify(c[0]).is_number]
+
+    def _values(self, values):
+        names = {p.name for p in self.eom.parameters}
+        given = set(values)
+        missing, unknown = sorted(names - given), sorted(given - names)
+        if missing:
+            raise ParameterError(f"missing parameter(s): {', '.join(missing)}")
+        if unknown:
+            raise ParameterError(f"unknown parameter(s): {', '.join(unknown)}; "
+                                 f"valid: {', '.join(sorted(names))}")
+        arrays = {}
+        for name in sorted(names):
+            try:
+                arr = np.asarray(values[name], dtype=float)
+            except (TypeError, ValueError):
+                raise ParameterError(f"parameter {name} must be a number, got "
+                                     f"{values[name]!r}") from None
+            if not np.all(np.isfinite(arr)):
+                raise ParameterError(f"parameter {name} must be finite, got {values[name]}")
+            arrays[name] = arr
+        checks, fn = self._numeric["checks"]
+        if fn is not None:
+            evaluated = fn(*[arrays[p.name] for p in self.eom.parameters])
+            for i, (_, what, unit, strict) in enumerate(checks):
+                v = np.asarray(evaluated[..., i, 0])
+                bad = v <= 0 if strict else v < 0
+                if np.any(bad):
+                    op = ">" if strict else ">="
+                    raise ParameterError(f"{what} must be {op} 0 [{unit}], got "
+                                         f"{v[bad].ravel()[0]}")
+        return arrays
+
+    def static_equilibrium(self, values, *, tol=1e-12, max_iter=50):
+        """Solve the static equilibrium (sag) [m, rad] by Newton's method from q = 0.
+
+        Vectorised over parameter arrays.  Returns an array of shape (..., n).
+        """
+        p = self._values(values)
+        return self._equilibrium([p[s.name] for s in self.eom.parameters], tol, max_iter)
+
+    def _equilibrium(self, pvals, tol, max_iter):
+        n = len(self._q)
+        shape = np.broadcast_shapes(*(np.shape(v) for v in pvals)) if pvals else ()
+        q = np.zeros(shape + (n,))
+        if self._numeric["balanced"] or n == 0:
+            return q
+        residual, stiffness = self._numeric["residual"], self._numeric["stiffness"]
+        for _ in range(max_iter):
+            r = residual(*pvals, *np.moveaxis(q, -1, 0))[..., 0]
+            step = np.linalg.solve(stiffness(*pvals, *np.moveaxis(q, -1, 0)), r[..., None])
+            q = q - step[..., 0]
+            if np.all(np.abs(step) <= tol * (1 + np.abs(q))):
+                return q
+        raise ConvergenceError("the static equilibrium did not converge in "
+                               f"{max_iter} Newton steps; is the graph statically stable?")
+
+    def evaluate(self, values, *, tol=1e-12):
+        """Numeric matrices for one or many parameter sets, about the static equilibrium.
+
+        Parameters
+        ----------
+        values : mapping of str -> float or array_like
+            A value for every parameter symbol (``[p.name for p in eom.parameters]``)
+            in SI units; arrays of one shape evaluate many sets in one call.
+
+        Returns
+        -------
+        NumericModel
+
+        Raises
+        ------
+        ParameterError
+            Missing, unknown, non-finite or out-of-range values.
+        """
+        arrays = self._values(values)
+        pvals = [arrays[s.name] for s in self.eom.parameters]
+        q_eq = self._equilibrium(pvals, tol, 50)
+        qv = list(np.moveaxis(q_eq, -1, 0))
+        s = self.eom.signals
+        n = len(s.q)
+        shape = q_eq.shape[:-1]
+        if n:
+            M, C, K = (fn(*pvals, *qv) for fn in self._numeric["matrices"])
+        else:
+            M = C = K = np.zeros(shape + (0, 0))
+        maps = {}
+        for key in ("road", "road_vel", "force"):
+            fn = self._numeric["inputs"].get(key)
+            maps[key] = fn(*pvals, *qv) if fn else np.zeros(shape + (n, 0))
+        names, fn = self._numeric["static"]
+        loads = fn(*pvals, *qv)[..., 0]
+        return NumericModel(
+            M=M, C=C, K=K, E_road=maps["road"], E_road_vel=maps["road_vel"],
+            E_force=maps["force"], q_eq=q_eq,
+            static_forces={name: loads[..., i] for i, name in enumerate(names)},
+            coordinates=list(self.eom.coordinates), road_inputs=[r.name for r in s.road],
+            force_inputs=[f.name for f in s.force], values=arrays)
