@@ -157,6 +157,41 @@ class LinearModel:
         return {key: self._at(expr.jacobian(getattr(s, key)), point)
                 for key in ("q", "qd", "qdd", "road", "road_vel", "force")}
 
+    def output_function(self, exprs):
+        """Lambdify the linearised rows of many output expressions once.
+
+        Parameters
+        ----------
+        exprs : list of sympy.Expr
+            Outputs in the plain signal symbols (``eom.signals``).
+
+        Returns
+        -------
+        callable
+            ``f(numeric_model) -> dict`` with keys ``q, qd, qdd, road, road_vel,
+            force`` of arrays of shape (..., n_outputs, n_signals), evaluated at the
+            numeric model's parameters and static equilibrium.
+        """
+        s = self.eom.signals
+        vector = sp.Matrix(exprs)
+        args = [*self.eom.parameters, *s.q]
+        fns = {key: lambdify_array(args, vector.jacobian(getattr(s, key)).xreplace(
+            self._zero_motion)) for key in ("q", "qd", "qdd", "road", "road_vel", "force")
+            if getattr(s, key)}
+
+        def evaluate(numeric):
+            pvals = [numeric.values[p.name] for p in self.eom.parameters]
+            qv = list(np.moveaxis(numeric.q_eq, -1, 0))
+            shape = numeric.q_eq.shape[:-1]
+            out = {}
+            for key in ("q", "qd", "qdd", "road", "road_vel", "force"):
+                width = len(getattr(s, key))
+                out[key] = fns[key](*pvals, *qv) if key in fns else np.zeros(
+                    shape + (len(exprs), width))
+            return out
+
+        return evaluate
+
     def latex(self):
         """The linear equations ``M q'' + C q' + K q = ...`` as LaTeX."""
         s = self.eom.signals

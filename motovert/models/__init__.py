@@ -1,0 +1,44 @@
+"""The model zoo: vehicles built from linear graphs, with parameter sets.
+
+>>> from motovert.models import get_model
+>>> bike = get_model("motorcycle")
+>>> bike.coordinates
+['z_s', 'theta', 'z_uf', 'z_ur']
+"""
+
+from functools import cache
+
+from motovert._validate import check_choice
+from motovert.models import half_car, motorcycle, quarter_car
+from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
+from motovert.models.parameters import ParameterSet, Schema, Spec
+
+__all__ = ["MODELS", "get_model", "STANDARD_GRAVITY", "Output", "VehicleModel",
+           "ParameterSet", "Schema", "Spec"]
+
+_BUILDERS = {"motorcycle": motorcycle.build, "quarter_car": quarter_car.build,
+             "half_car": half_car.build}
+
+#: Names of the built-in models.
+MODELS = tuple(_BUILDERS)
+
+
+@cache
+def get_model(name="motorcycle"):
+    """The built-in model called ``name`` (formulated once per process, then cached).
+
+    Parameters
+    ----------
+    name : {"motorcycle", "quarter_car", "half_car"}
+
+    Returns
+    -------
+    VehicleModel
+
+    Raises
+    ------
+    InputError
+        For an unknown model name.
+    """
+    check_choice(name, "model", MODELS)
+    return _BUILDERS[name]()

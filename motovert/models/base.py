@@ -1,0 +1,200 @@
+"""What every model of the zoo shares: a graph, its equations, parameters and named outputs."""
+
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+import sympy as sp
+
+from motovert.errors import InputError, ParameterError
+from motovert.graph import formulate, solve_preloads
+from motovert.models.parameters import ParameterSet
+
+__all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY"]
+
+#: Standard acceleration of gravity [m/s^2] (CGPM 1901), used for the weights.
+STANDARD_GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class Output:
+    """A named output signal: an expression of the plain signal symbols, its unit, its meaning."""
+
+    name: str
+    expr: object
+    unit: str
+    description: str
+
+
+class VehicleModel:
+    """A vehicle built from a linear graph, with parameter sets and named outputs.
+
+    Parameters
+    ----------
+    name : str
+        Model name (``"motorcycle"``, ``"quarter_car"``, ...).
+    graph : LinearGraph
+        The system; its springs and tyres carry the ``preloads`` as symbols.
+    preloads : list of sympy.Symbol
+        Static forces solved so that the reference configuration is the static
+        equilibrium (see :func:`motovert.graph.solve_preloads`).
+    schema : Schema
+        Parameter specs; the keys are the graph's parameter symbols (``g`` aside).
+    sets : dict of str -> (dict, str)
+        Built-in parameter sets: values and notes.
+    default_set : str
+    coordinate_order : list of str
+    outputs : callable
+        ``outputs(model) -> list of Output``, built once the equations exist.
+    wheelbase : sympy.Expr, optional
+        Distance between the road inputs [m], for a single road at speed V.
+    """
+
+    def __init__(self, name, graph, preloads, schema, sets, default_set, coordinate_order,
+                 outputs, wheelbase=None, sketch=""):
+        self.name, self.graph, self.schema = name, graph, schema
+        self.sets, self.default_set, self.sketch = sets, default_set, sketch
+        raw = formulate(graph, coordinate_order=coordinate_order)
+        self.preloads = solve_preloads(raw, preloads)
+        self.eom = raw.substitute(self.preloads)
+        self.linear = self.eom.linearize()
+        self.wheelbase = wheelbase
+        self.outputs = {o.name: o for o in outputs(self)}
+
+    # -- names --------------------------------------------------------------------------------
+    @property
+    def coordinates(self):
+        """Generalised coordinates q, in order."""
+        return list(self.eom.coordinates)
+
+    @property
+    def road_inputs(self):
+        """Names of the road displacement inputs [m]."""
+        return [s.name for s in self.eom.signals.road]
+
+    @property
+    def force_inputs(self):
+        """Names of the actuator force inputs [N]."""
+        return [s.name for s in self.eom.signals.force]
+
+    @property
+    def output_names(self):
+        """Names of all outputs, in order."""
+        return list(self.outputs)
+
+    def symbol(self, name):
+        """The sympy symbol of a parameter or signal called ``name``."""
+        return sp.Symbol(name)
+
+    # -- parameters ---------------------------------------------------------------------------
+    def params(self, which=None):
+        """A :class:`ParameterSet`: a built-in set by name, a TOML file, a mapping, or a set.
+
+        ``None`` gives the default set.
+        """
+        if which is None:
+            which = self.default_set
+        if isinstance(which, ParameterSet):
+            if which.schema is not self.schema:
+                raise ParameterError(f"parameter set {which.name!r} is for model "
+                                     f"{which.schema.model!r}, not {self.name!r}")
+            return which
+        if isinstance(which, dict):
+            return ParameterSet(self.schema, which)
+        which = str(which)
+        if which in self.sets:
+            values, notes = self.sets[which]
+            return ParameterSet(self.schema, values, name=which, notes=notes)
+        if which.endswith(".toml") or Path(which).exists():
+            return ParameterSet.load(self.schema, which)
+        raise ParameterError(f"unknown {self.name} parameter set {which!r}; built-in sets: "
+                             f"{', '.join(self.sets)} (or give a .toml file)")
+
+    def values(self, params=None):
+        """Parameter values for the engine, gravity included: ``{name: value}``."""
+        return {**self.params(params).to_dict(), "g": STANDARD_GRAVITY}
+
+    def numeric(self, params=None, **arrays):
+        """The numeric linear model (see :meth:`LinearModel.evaluate`).
+
+        Keyword arrays override single parameters to evaluate many sets at once,
+        e.g. ``numeric("sport", k_sf=np.linspace(1e4, 3e4, 50))``.
+        """
+        values = self.values(params)
+        for key, value in arrays.items():
+            if key not in self.schema:
+                raise ParameterError(f"unknown {self.name} parameter {key!r}; valid: "
+                                     f"{', '.join(self.schema)}")
+            arr = np.asarray(value, dtype=float)
+            for v in np.atleast_1d(arr).ravel():
+                self.schema[key].check(key, float(v))
+            values[key] = arr
+        return self.linear.evaluate(values)
+
+    # -- outputs ------------------------------------------------------------------------------
+    def check_outputs(self, names):
+        """Return ``names`` (all outputs if None) after checking each is known."""
+        if names is None:
+            return self.output_names
+        names = [names] if isinstance(names, str) else list(names)
+        unknown = [n for n in names if n not in self.outputs]
+        if unknown:
+            raise InputError(f"unknown {self.name} output(s) {', '.join(map(repr, unknown))}; "
+                             f"valid: {', '.join(self.outputs)}")
+        return names
+
+    def check_inputs(self, names):
+        """Return ``names`` (all inputs if None) after checking each is known."""
+        valid = self.road_inputs + self.force_inputs
+        if names is None:
+            return valid
+        names = [names] if isinstance(names, str) else list(names)
+        unknown = [n for n in names if n not in valid]
+        if unknown:
+            raise InputError(f"unknown {self.name} input(s) {', '.join(map(repr, unknown))}; "
+                             f"valid: {', '.join(valid)}")
+        return names
+
+    @cached_property
+    def _output_function(self):
+        return self.linear.output_function([o.expr for o in self.outputs.values()])
+
+    def output_maps(self, numeric):
+        """Linearised output rows for a numeric model: dict of arrays (..., n_out, n_signal).
+
+        Keys ``q, qd, qdd, road, road_vel, force``; rows follow :attr:`output_names`.
+        """
+        return self._output_function(numeric)
+
+    def wheelbase_value(self, params=None):
+        """Distance between the front and rear road inputs [m] (None for one road)."""
+        if self.wheelbase is None:
+            return None
+        values = self.values(params)
+        return float(sp.sympify(self.wheelbase).xreplace(
+            {sp.Symbol(k): v for k, v in values.items()}))
+
+    def static_loads(self, params=None):
+        """Static forces [N] of every element (tyre loads, spring forces) and the sags [m].
+
+        Returns a dict: ``forces`` (edge name -> force on its head at equilibrium [N])
+        and ``sag`` (edge name -> static compression preload/k [m] of each spring).
+        """
+        numeric = self.numeric(params)
+        values = self.values(params)
+        sub = {sp.Symbol(k): v for k, v in values.items()}
+        sag = {}
+        for edge in self.graph.edges:
+            k = getattr(edge, "k", None)
+            preload = getattr(edge, "preload", None)
+            if k is None or preload is None:
+                continue
+            kv = float(sp.sympify(k).xreplace(sub))
+            fv = float(sp.sympify(preload).xreplace(self.preloads).xreplace(sub))
+            sag[edge.name] = fv / kv if kv > 0 else float("inf")
+        return {"forces": {k: float(v) for k, v in numeric.static_forces.items()}, "sag": sag}
+
+    def __repr__(self):
+        return (f"<{type(self).__name__} {self.name}: q = [{', '.join(self.coordinates)}], "
+                f"inputs {self.road_inputs + self.force_inputs}>")
