@@ -56,6 +56,8 @@ class VehicleModel:
         self.name, self.graph, self.schema = name, graph, schema
         self.sets, self.default_set, self.sketch = sets, default_set, sketch
         raw = formulate(graph, coordinate_order=coordinate_order)
+        #: The equations with the static preloads kept as symbols (clearer to read).
+        self.raw_eom = raw
         self.preloads = solve_preloads(raw, preloads)
         self.eom = raw.substitute(self.preloads)
         self.linear = self.eom.linearize()

@@ -33,8 +33,16 @@ equilibrium.
 
 import sympy as sp
 
-from motovert.graph import Body, ForceDriver, LinearGraph, Mass, MotionDriver, RigidArm
-from motovert.graph import SpringDamper, Tire
+from motovert.graph import (
+    Body,
+    ForceDriver,
+    LinearGraph,
+    Mass,
+    MotionDriver,
+    RigidArm,
+    SpringDamper,
+    Tire,
+)
 from motovert.models.base import Output, VehicleModel
 from motovert.models.parameters import Schema, Spec
 

@@ -21,7 +21,7 @@ __all__ = ["Spec", "Schema", "ParameterSet"]
 
 @dataclass(frozen=True)
 class Spec:
-    """One parameter: its meaning, unit, range rule (``"positive"`` or ``"nonnegative"``), default."""
+    """One parameter: meaning, unit, range rule ("positive" or "nonnegative"), default."""
 
     description: str
     unit: str

@@ -1,0 +1,21 @@
+"""``motovert modes``: the modal table of a model."""
+
+from motovert.cli.common import add_json, add_model_options
+
+__all__ = ["register"]
+
+
+def register(sub):
+    p = sub.add_parser("modes", help="undamped and damped modes of a model")
+    add_model_options(p)
+    add_json(p)
+    p.set_defaults(run=run)
+
+
+def run(args):
+    from motovert.cli import emit
+    from motovert.modal import modal_analysis
+    from motovert.models import get_model
+
+    result = modal_analysis(get_model(args.model), args.params)
+    emit(args, result.to_dict(), result.table())

@@ -1,0 +1,279 @@
+"""The bridge to python-control: named state-space and transfer-function models.
+
+The linearised model ``M q'' + C q' + K q = E_r r + E_v r' + E_f u`` is realised
+in one of two proper forms:
+
+``road="displacement"`` (inputs: road displacements [m] and forces [N])
+    states ``x = [q, p]`` with the shifted velocity ``p = q' - M^-1 E_v r``, so the
+    road velocity that tyre damping brings never needs a differentiator.  Without
+    tyre damping ``p = q'`` and the states are named ``<q>_dot``; with it they are
+    named ``p_<q>``.  An output that depends on road velocity directly (the tyre
+    force of a damped tyre) has no proper realisation here and is refused.
+
+``road="velocity"`` (inputs: road velocities ``<road>_vel`` [m/s] and forces [N])
+    states ``x = [q, q', r]``: the road heights are integrator states.  This is the
+    form for white-noise road velocity (ISO 8608 with waviness 2).
+
+A single road at speed V feeds the rear input through the wheelbase delay
+``tau = (a + b) / V``, realised as a Pade approximation of a stated order.
+"""
+
+import control
+import numpy as np
+import sympy as sp
+
+from motovert._validate import check_choice, check_positive
+from motovert.errors import InputError
+
+__all__ = ["state_space", "single_road_state_space", "transfer_function",
+           "symbolic_transfer_function", "realisation"]
+
+ROAD_FORMS = ("displacement", "velocity")
+
+
+def _output_matrices(model, numeric, names):
+    maps = model.output_maps(numeric)
+    rows = [model.output_names.index(n) for n in names]
+    return {k: v[..., rows, :] for k, v in maps.items()}
+
+
+def realisation(model, numeric, *, road="displacement", outputs=None):
+    """State-space matrices ``(A, B, C, D)`` and names for a numeric model (single set).
+
+    Parameters
+    ----------
+    model : VehicleModel
+    numeric : NumericModel
+        From ``model.numeric(params)`` (one parameter set, no batch dimension).
+    road : {"displacement", "velocity"}
+        Which road signal is the input (see the module docstring).
+    outputs : list of str, optional
+        Output names (default: all that the form can realise).
+
+    Returns
+    -------
+    dict
+        ``A, B, C, D`` arrays and ``states, inputs, outputs`` name lists.
+    """
+    check_choice(road, "road input form", ROAD_FORMS)
+    M, Cd, K = numeric.M, numeric.C, numeric.K
+    if M.ndim != 2:
+        raise InputError("realisation needs one parameter set, got a batch of shape "
+                         f"{M.shape[:-2]}")
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    Er, Ev, Ef = numeric.E_road, numeric.E_road_vel, numeric.E_force
+    default = outputs is None
+    names = model.check_outputs(outputs)
+    Y = _output_matrices(model, numeric, names)
+    Yq = Y["q"] - Y["qdd"] @ Minv @ K
+    Yv = Y["qd"] - Y["qdd"] @ Minv @ Cd
+    nr, nf = Er.shape[1], Ef.shape[1]
+    q = model.coordinates
+    if road == "displacement":
+        G = Minv @ Ev
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+        B = np.block([[G, np.zeros((n, nf))], [Minv @ (Er - Cd @ G), Minv @ Ef]])
+        C = np.hstack([Yq, Yv])
+        D_road = Y["qd"] @ G + Y["qdd"] @ Minv @ (Er - Cd @ G) + Y["road"]
+        improper = Y["qdd"] @ G + Y["road_vel"]
+        bad = np.any(np.abs(improper) > 1e-12 * (1 + np.abs(C).max(initial=0)), axis=1)
+        if bad.any():
+            culprits = [nm for nm, b in zip(names, bad, strict=True) if b]
+            if not default:
+                raise InputError(f"output(s) {', '.join(culprits)} depend directly on road "
+                                 "velocity (tyre damping) and have no proper realisation with "
+                                 "road displacement inputs; use road='velocity'")
+            keep = ~bad
+            names = [nm for nm, b in zip(names, keep, strict=True) if b]
+            C, D_road = C[keep], D_road[keep]
+            Y = {k: v[keep] for k, v in Y.items()}
+        D = np.hstack([D_road, Y["qdd"] @ Minv @ Ef + Y["force"]])
+        shifted = np.any(np.abs(G) > 0)
+        states = q + [f"p_{c}" if shifted else f"{c}_dot" for c in q]
+        inputs = model.road_inputs + model.force_inputs
+    else:
+        A = np.block([[np.zeros((n, n)), np.eye(n), np.zeros((n, nr))],
+                      [-Minv @ K, -Minv @ Cd, Minv @ Er],
+                      [np.zeros((nr, 2 * n + nr))]])
+        B = np.block([[np.zeros((n, nr + nf))], [Minv @ Ev, Minv @ Ef],
+                      [np.eye(nr), np.zeros((nr, nf))]])
+        C = np.hstack([Yq, Yv, Y["road"] + Y["qdd"] @ Minv @ Er])
+        D = np.hstack([Y["road_vel"] + Y["qdd"] @ Minv @ Ev, Y["force"] + Y["qdd"] @ Minv @ Ef])
+        states = q + [f"{c}_dot" for c in q] + list(model.road_inputs)
+        inputs = [f"{r}_vel" for r in model.road_inputs] + model.force_inputs
+    return {"A": A, "B": B, "C": C, "D": D, "states": states, "inputs": inputs,
+            "outputs": names}
+
+
+def _select_inputs(real, model, inputs, road):
+    if inputs is None:
+        return real
+    wanted = [inputs] if isinstance(inputs, str) else list(inputs)
+    valid = real["inputs"]
+    unknown = [w for w in wanted if w not in valid]
+    if unknown:
+        raise InputError(f"unknown input(s) {', '.join(map(repr, unknown))} for road='{road}'; "
+                         f"valid: {', '.join(valid)}")
+    cols = [valid.index(w) for w in wanted]
+    return {**real, "B": real["B"][:, cols], "D": real["D"][:, cols], "inputs": wanted}
+
+
+def state_space(model, params=None, *, inputs=None, outputs=None, road="displacement"):
+    """A named :class:`control.StateSpace` of a model for one parameter set.
+
+    Parameters
+    ----------
+    model : VehicleModel or str
+        A model or the name of a built-in one.
+    params : str, path, mapping or ParameterSet, optional
+        Parameter set (default: the model's default set).
+    inputs, outputs : list of str, optional
+        Subsets of the signal names (default: all).  Motorcycle inputs are
+        ``road_front``, ``road_rear`` [m] (``road_front_vel``, ``road_rear_vel``
+        [m/s] with ``road="velocity"``), ``force_front``, ``force_rear`` [N].
+    road : {"displacement", "velocity"}
+        Road input form (see the module docstring).
+
+    Returns
+    -------
+    control.StateSpace
+        With named states, inputs and outputs.
+
+    Examples
+    --------
+    >>> from motovert.lti import state_space
+    >>> sys = state_space("quarter_car", "sport", inputs=["road"], outputs=["acc_s", "travel"])
+    >>> sys.input_labels, sys.output_labels
+    (['road'], ['acc_s', 'travel'])
+    """
+    model = _model(model)
+    real = realisation(model, model.numeric(params), road=road, outputs=outputs)
+    real = _select_inputs(real, model, inputs, road)
+    return _named(real, f"{model.name}")
+
+
+def _named(real, name):
+    return control.ss(real["A"], real["B"], real["C"], real["D"], states=real["states"],
+                      inputs=real["inputs"], outputs=real["outputs"], name=name)
+
+
+def _model(model):
+    if isinstance(model, str):
+        from motovert.models import get_model
+
+        return get_model(model)
+    return model
+
+
+def pade_delay(tau, order):
+    """Pade approximation of ``exp(-s tau)`` as ``(A, B, C, D)`` arrays (SISO)."""
+    check_positive(order, "pade_order", "-", error=InputError)
+    if int(order) != order:
+        raise InputError(f"pade_order must be a whole number >= 1, got {order}")
+    num, den = control.pade(tau, int(order))
+    ss = control.tf2ss(control.tf(num, den))
+    return ss.A, ss.B, ss.C, ss.D
+
+
+def single_road_state_space(model, params=None, *, speed, pade_order=6, outputs=None,
+                            road="displacement", forces=True):
+    """A named state space for one road seen by both wheels at speed V.
+
+    The rear road input is the front one delayed by ``tau = wheelbase / V``,
+    approximated by a Pade approximant of order ``pade_order`` (its states are
+    named ``pade_<i>``).  Inputs: ``road`` [m] (or ``road_vel`` [m/s]) and, if
+    ``forces``, the actuator forces.
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed V [m/s], > 0.
+    pade_order : int
+        Order of the Pade approximation of the delay (default 6: phase error
+        below 1 degree up to omega tau ~ 6).
+    """
+    model = _model(model)
+    V = check_positive(speed, "speed V", "m/s", error=InputError)
+    if len(model.road_inputs) != 2:
+        raise InputError(f"model {model.name!r} has one road input: it needs no wheelbase delay")
+    numeric = model.numeric(params)
+    real = realisation(model, numeric, road=road, outputs=outputs)
+    tau = model.wheelbase_value(params) / V
+    Ap, Bp, Cp, Dp = pade_delay(tau, pade_order)
+    A, B, C, D = real["A"], real["B"], real["C"], real["D"]
+    nx, npd = A.shape[0], Ap.shape[0]
+    bf, br, bu = B[:, [0]], B[:, [1]], B[:, 2:]
+    df, dr, du = D[:, [0]], D[:, [1]], D[:, 2:]
+    # rear input = Cp xp + Dp r: the delay block is driven by the single road input.
+    A_all = np.block([[A, br @ Cp], [np.zeros((npd, nx)), Ap]])
+    B_road = np.vstack([bf + br @ Dp, Bp])
+    C_all = np.hstack([C, dr @ Cp])
+    D_road = df + dr @ Dp
+    road_name = "road" if road == "displacement" else "road_vel"
+    if forces:
+        B_all = np.hstack([B_road, np.vstack([bu, np.zeros((npd, bu.shape[1]))])])
+        D_all = np.hstack([D_road, du])
+        inputs = [road_name] + real["inputs"][2:]
+    else:
+        B_all, D_all, inputs = B_road, D_road, [road_name]
+    states = real["states"] + [f"pade_{i}" for i in range(npd)]
+    return control.ss(A_all, B_all, C_all, D_all, states=states, inputs=inputs,
+                      outputs=real["outputs"], name=f"{model.name}_V{V:g}")
+
+
+def transfer_function(model, params=None, *, output, input, road="displacement", tol=1e-9):
+    """A numeric SISO :class:`control.TransferFunction` from ``input`` to ``output``.
+
+    Computed from the state space (``ss2tf``), then cleaned: coefficients below
+    ``tol`` times the largest of their polynomial are set to zero and cancelling
+    pole-zero pairs removed (``minreal``), so no round-off junk remains.
+    """
+    sys = state_space(model, params, inputs=[input], outputs=[output], road=road)
+    tf = control.ss2tf(sys)
+    num, den = (np.atleast_1d(np.squeeze(x)) for x in (tf.num[0][0], tf.den[0][0]))
+    num = np.where(np.abs(num) > tol * np.abs(num).max(initial=0), num, 0.0)
+    den = np.where(np.abs(den) > tol * np.abs(den).max(), den, 0.0)
+    num = np.trim_zeros(num, "f") if np.any(num) else np.array([0.0])
+    tf = control.tf(num, np.trim_zeros(den, "f"))
+    tf = control.minreal(tf, tol=np.sqrt(tol), verbose=False)
+    return control.tf(tf.num[0][0], tf.den[0][0], inputs=[input], outputs=[output],
+                      name=f"{output}/{input}")
+
+
+def symbolic_transfer_function(model, *, output, input, s=None):
+    """The transfer function from ``input`` to ``output`` as a sympy expression in ``s``.
+
+    Parameters stay symbols.  Solves ``(M s^2 + C s + K) Q = (E_r + E_v s) R + E_f U``
+    symbolically, so it suits small models (the quarter car, the half car).
+
+    Examples
+    --------
+    >>> from motovert.lti import symbolic_transfer_function
+    >>> H = symbolic_transfer_function("quarter_car", output="z_s", input="road")
+    >>> import sympy as sp
+    >>> sp.limit(H, sp.Symbol("s"), 0)
+    1
+    """
+    model = _model(model)
+    s = sp.Symbol("s") if s is None else s
+    model.check_outputs([output])
+    lin = model.linear
+    sig = model.eom.signals
+    if input in model.road_inputs:
+        j = model.road_inputs.index(input)
+        rhs = lin.E_road[:, j] + s * lin.E_road_vel[:, j]
+        direct = {"road": j, "road_vel": j}
+    elif input in model.force_inputs:
+        j = model.force_inputs.index(input)
+        rhs = lin.E_force[:, j]
+        direct = {"force": j}
+    else:
+        model.check_inputs([input])
+    Q = (lin.M * s**2 + lin.C * s + lin.K).LUsolve(rhs)
+    rows = lin.output(model.outputs[output].expr)
+    y = (rows["q"] * Q + s * rows["qd"] * Q + s**2 * rows["qdd"] * Q)[0]
+    for key, col in direct.items():
+        if getattr(sig, key):
+            y += rows[key][0, col] * (s if key == "road_vel" else 1)
+    return sp.factor(sp.cancel(y))

@@ -1,0 +1,9 @@
+"""Presentation: matplotlib figures of the analyses' results.
+
+Every function takes a result object and an optional Axes and returns what it drew
+(a Figure or Axes); nothing here computes physics.
+"""
+
+from motovert.plotting.modal import mode_shape_plot
+
+__all__ = ["mode_shape_plot"]
