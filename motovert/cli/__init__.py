@@ -9,14 +9,24 @@ never a traceback.
 import argparse
 import importlib
 import json
+import pkgutil
 import sys
 
 from motovert.errors import MotovertError
 
 __all__ = ["main", "SUBCOMMANDS"]
 
-#: Subcommand modules, in the order ``motovert --help`` lists them.
-SUBCOMMANDS = ["modes", "equations", "params"]
+#: The order ``motovert --help`` lists subcommands in; other modules of this
+#: package that define ``register`` follow alphabetically.
+ORDER = ["report", "modes", "equations", "params", "bode", "ride", "simulate", "active"]
+
+
+def _subcommands():
+    found = [m.name for m in pkgutil.iter_modules(__path__) if m.name not in ("common",)]
+    return [n for n in ORDER if n in found] + sorted(n for n in found if n not in ORDER)
+
+
+SUBCOMMANDS = _subcommands()
 
 
 def build_parser():
