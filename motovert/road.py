@@ -1,0 +1,850 @@
+"""Road roughness after ISO 8608:2016: class table, spectra and random profiles.
+
+The vertical road profile h(x) [m] along the travelled distance x [m] is a
+stationary random process with the one-sided spatial displacement PSD
+
+    Gd(n) = Gd(n0) (n / n0)^-w      [m^3],
+
+with the spatial frequency n [cycles/m], the reference n0 = 0.1 cycles/m and
+the waviness w = 2 of ISO 8608.  At a constant speed V [m/s] a wheel sees the
+temporal frequency f = n V [Hz] and the temporal PSD G(f) = Gd(f/V) / V
+[m^2/Hz].
+
+This module is pure numpy/scipy: it never imports python-control or
+matplotlib, so the road can feed any layer.
+
+References
+----------
+ISO 8608:2016, Mechanical vibration -- Road surface profiles -- Reporting of
+measured data.
+
+Agostinacchio, M., Ciampa, D. and Olita, S. (2014). The vibrations induced by
+surface irregularities in road pavements -- a Matlab approach. European
+Transport Research Review 6, 267-275. doi:10.1007/s12544-013-0127-8
+"""
+
+__all__ = [
+    "RoadClass",
+    "ISO8608_CLASSES",
+    "N0",
+    "road_class",
+    "gd_n0",
+    "spatial_psd",
+    "temporal_psd",
+    "velocity_psd",
+    "acceleration_psd",
+    "velocity_psd_level",
+    "white_velocity_intensity",
+    "band_variance",
+    "harmonic_components",
+    "harmonic_profile",
+    "shaping_filter_coefficients",
+    "shaping_filter_psd",
+    "shaping_filter_profile",
+    "front_rear_profiles",
+]
+
+import math
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+from scipy import signal, special
+
+from motovert._validate import check_choice, check_positive, check_real
+from motovert.errors import InputError
+
+#: ISO 8608 reference spatial frequency n0 [cycles/m].
+N0 = 0.1
+
+_BOUNDS = ("lower", "mean", "upper")
+_SPACINGS = ("log", "linear")
+_METHODS = ("harmonic", "filter")
+# Upper limit on the number of cosines evaluated at once by the harmonic sum
+# (chunk rows x waves); 2**22 float64 values are 32 MiB per temporary array.
+_CHUNK_ELEMENTS = 2**22
+
+
+@dataclass(frozen=True)
+class RoadClass:
+    """One ISO 8608 road class: bounds and geometric mean of Gd(n0).
+
+    Attributes
+    ----------
+    name : str
+        Class letter, "A" (best) to "H" (worst).
+    lower : float or None
+        Lower bound of Gd(n0) [m^3]; None for class A (no lower bound).
+    mean : float
+        Geometric mean of Gd(n0) [m^3], the class value printed by ISO 8608.
+    upper : float or None
+        Upper bound of Gd(n0) [m^3]; None for class H (no upper bound).
+    """
+
+    name: str
+    lower: float | None
+    mean: float
+    upper: float | None
+
+
+#: The ISO 8608:2016 classes A..H, name -> :class:`RoadClass`; Gd(n0) in [m^3]
+#: at n0 = 0.1 cycles/m.  Read-only.
+ISO8608_CLASSES = MappingProxyType(
+    {
+        "A": RoadClass("A", None, 16e-6, 32e-6),
+        "B": RoadClass("B", 32e-6, 64e-6, 128e-6),
+        "C": RoadClass("C", 128e-6, 256e-6, 512e-6),
+        "D": RoadClass("D", 512e-6, 1024e-6, 2048e-6),
+        "E": RoadClass("E", 2048e-6, 4096e-6, 8192e-6),
+        "F": RoadClass("F", 8192e-6, 16384e-6, 32768e-6),
+        "G": RoadClass("G", 32768e-6, 65536e-6, 131072e-6),
+        "H": RoadClass("H", 131072e-6, 262144e-6, None),
+    }
+)
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def _lookup_class(name):
+    if isinstance(name, RoadClass):
+        return name
+    key = name.strip().upper() if isinstance(name, str) else None
+    if key not in ISO8608_CLASSES:
+        valid = ", ".join(ISO8608_CLASSES)
+        raise InputError(f"unknown ISO 8608 road class {name!r}; valid: {valid}")
+    return ISO8608_CLASSES[key]
+
+
+def _as_gd_n0(value):
+    """Gd(n0) [m^3] from a class name, a RoadClass (geometric mean) or a number."""
+    if isinstance(value, (str, RoadClass)):
+        return _lookup_class(value).mean
+    return check_positive(value, "Gd(n0)", "m^3", label="road roughness", error=InputError)
+
+
+def _speed(speed):
+    return check_positive(speed, "V", "m/s", label="forward speed", error=InputError)
+
+
+def _waviness(waviness):
+    return check_positive(waviness, "w", "-", label="waviness", error=InputError)
+
+
+def _n0(n0):
+    return check_positive(n0, "n0", "cycles/m", label="reference spatial frequency",
+                          error=InputError)
+
+
+def _band(band):
+    try:
+        n1, n2 = band
+    except (TypeError, ValueError):
+        raise InputError(
+            f"spatial frequency band must be a pair (n1, n2) [cycles/m], got {band!r}"
+        ) from None
+    n1 = check_real(n1, "n1", "cycles/m", label="band lower spatial frequency",
+                    error=InputError)
+    n2 = check_real(n2, "n2", "cycles/m", label="band upper spatial frequency",
+                    error=InputError)
+    if n1 <= 0:
+        raise InputError(
+            f"band lower spatial frequency n1 must be > 0 [cycles/m], got {n1}"
+        )
+    if n2 <= n1:
+        raise InputError(
+            f"spatial frequency band must satisfy 0 < n1 < n2 [cycles/m], got n1={n1}, n2={n2}"
+        )
+    return n1, n2
+
+
+def _frequencies(values, name, unit, *, allow_zero=False):
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        raise InputError(f"{name} must not be empty [{unit}]")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} must be finite [{unit}]")
+    low = float(arr.min())
+    if allow_zero and low < 0:
+        raise InputError(f"{name} must be >= 0 [{unit}], got min {low}")
+    if not allow_zero and low <= 0:
+        raise InputError(f"{name} must be > 0 [{unit}], got min {low}")
+    return arr
+
+
+def _positions(x, what="positions x", unit="m"):
+    arr = np.asarray(x, dtype=float)
+    if arr.size == 0:
+        raise InputError(f"{what} must not be empty [{unit}]")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{what} must be finite [{unit}]")
+    return arr
+
+
+def _uniform_time(t):
+    """Return (t, dt) for a 1-D, increasing, uniformly spaced time grid [s]."""
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise InputError(
+            f"time grid t must be 1-D with at least 2 samples [s], got shape {t.shape}"
+        )
+    if not np.all(np.isfinite(t)):
+        raise InputError("time grid t must be finite [s]")
+    steps = np.diff(t)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if dt <= 0 or np.any(steps <= 0):
+        raise InputError("time grid t must be strictly increasing [s]")
+    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
+        raise InputError(
+            "time grid t must be uniformly spaced [s]; steps range from "
+            f"{steps.min():.6g} to {steps.max():.6g}"
+        )
+    return t, float(dt)
+
+
+def _n_waves(n_waves):
+    if isinstance(n_waves, bool) or not isinstance(n_waves, (int, np.integer)) or n_waves < 1:
+        raise InputError(f"number of waves n_waves must be an integer >= 1, got {n_waves!r}")
+    return int(n_waves)
+
+
+def _band_integral(gd, n0, w, a, b):
+    """Closed form of the integral of Gd(n) over [a, b], stable for narrow bins and w ~ 1."""
+    log_ratio = np.log(b / a)
+    return gd * n0**w * a ** (1.0 - w) * log_ratio * special.exprel((1.0 - w) * log_ratio)
+
+
+# --------------------------------------------------------------------------- classes
+
+
+def road_class(name):
+    """Look up an ISO 8608 road class by its letter.
+
+    Parameters
+    ----------
+    name : str or RoadClass
+        Class letter "A" to "H", case-insensitive (surrounding spaces ignored).
+        A :class:`RoadClass` is returned unchanged.
+
+    Returns
+    -------
+    RoadClass
+        Lower bound, geometric mean and upper bound of Gd(n0) [m^3].
+
+    Raises
+    ------
+    InputError
+        If the name is not one of A..H; the message lists the valid classes.
+
+    Examples
+    --------
+    >>> road_class("c").mean
+    0.000256
+    """
+    return _lookup_class(name)
+
+
+def gd_n0(road_class, bound="mean"):
+    """Gd(n0), the displacement PSD at n0 = 0.1 cycles/m, of a road class [m^3].
+
+    Parameters
+    ----------
+    road_class : str, RoadClass or float
+        Class letter "A".."H" (case-insensitive), a :class:`RoadClass`, or a
+        value of Gd(n0) [m^3] (> 0), which is returned as it is.
+    bound : {"mean", "lower", "upper"}, optional
+        Which value of the class: the geometric mean (default, the value ISO
+        8608 prints as the class value), or the lower or upper class bound.
+
+    Returns
+    -------
+    float
+        Gd(n0) [m^3].
+
+    Raises
+    ------
+    InputError
+        Unknown class or bound, a non-positive number, or a bound the class
+        lacks (class A has no lower bound, class H no upper bound).
+
+    Warnings
+    --------
+    Many public codes (e.g. the 2^k form of Agostinacchio et al. 2014) use the
+    class *upper* bound as "the class value": that is twice the PSD, and
+    sqrt(2) times the RMS height, of the geometric mean used here by default.
+    Say ``bound="upper"`` to reproduce them.
+
+    Examples
+    --------
+    >>> gd_n0("C")
+    0.000256
+    >>> gd_n0("C", bound="upper")
+    0.000512
+    """
+    bound = check_choice(bound, "road class bound", _BOUNDS)
+    if not isinstance(road_class, (str, RoadClass)):
+        return _as_gd_n0(road_class)
+    cls = _lookup_class(road_class)
+    value = getattr(cls, bound)
+    if value is None:
+        raise InputError(f"ISO 8608 road class {cls.name} has no {bound} bound of Gd(n0) [m^3]")
+    return value
+
+
+# --------------------------------------------------------------------------- spectra
+
+
+def spatial_psd(n, gd_n0, waviness=2.0, n0=N0):
+    """One-sided spatial displacement PSD Gd(n) = Gd(n0) (n/n0)^-w [m^3].
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies [cycles/m], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    waviness : float, optional
+        Waviness w [-] (ISO 8608: 2).
+    n0 : float, optional
+        Reference spatial frequency [cycles/m] (ISO 8608: 0.1).
+
+    Returns
+    -------
+    ndarray
+        Gd(n) [m^3], shaped like ``n``.
+
+    Examples
+    --------
+    >>> float(spatial_psd(0.2, "A"))
+    4e-06
+    """
+    n = _frequencies(n, "spatial frequency n", "cycles/m")
+    gd, w, n0 = _as_gd_n0(gd_n0), _waviness(waviness), _n0(n0)
+    return gd * (n / n0) ** (-w)
+
+
+def temporal_psd(freq_hz, speed, gd_n0, waviness=2.0, n0=N0):
+    """One-sided temporal displacement PSD seen at speed V: G(f) = Gd(f/V)/V [m^2/Hz].
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Temporal frequencies f [Hz], > 0.
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    waviness : float, optional
+        Waviness w [-] (ISO 8608: 2).
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    ndarray
+        G(f) [m^2/Hz].
+
+    Examples
+    --------
+    >>> float(temporal_psd(2.0, 20.0, "A"))  # n = 0.1 cycles/m: Gd(n0)/V
+    8e-07
+    """
+    f = _frequencies(freq_hz, "frequency f", "Hz")
+    v = _speed(speed)
+    return spatial_psd(f / v, gd_n0, waviness, n0) / v
+
+
+def _derivative_psd(freq_hz, speed, gd_n0, waviness, n0, order, what):
+    f = _frequencies(freq_hz, "frequency f", "Hz", allow_zero=True)
+    v, gd, w, n0 = _speed(speed), _as_gd_n0(gd_n0), _waviness(waviness), _n0(n0)
+    exponent = 2 * order - w
+    if exponent < 0 and np.any(f == 0):
+        raise InputError(
+            f"frequency f must be > 0 [Hz] for the road {what} PSD with waviness w={w} "
+            "(it diverges at f = 0)"
+        )
+    # (2 pi f)^(2 order) Gd(n0) (f/(n0 V))^-w / V, written so that f = 0 is finite
+    return (2 * np.pi) ** (2 * order) * gd * n0**w * v ** (w - 1) * f**exponent
+
+
+def velocity_psd(freq_hz, speed, gd_n0, waviness=2.0, n0=N0):
+    """One-sided road-velocity PSD (2 pi f)^2 G(f) [(m/s)^2/Hz].
+
+    For w = 2 it is white, equal to :func:`velocity_psd_level` at every f.
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Temporal frequencies f [Hz], >= 0 (f = 0 only if w <= 2).
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    waviness : float, optional
+        Waviness w [-].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    ndarray
+        Velocity PSD [(m/s)^2/Hz].
+
+    Examples
+    --------
+    >>> np.allclose(velocity_psd([0.0, 1.0, 10.0], 20.0, "C"), velocity_psd_level("C", 20.0))
+    True
+    """
+    return _derivative_psd(freq_hz, speed, gd_n0, waviness, n0, 1, "velocity")
+
+
+def acceleration_psd(freq_hz, speed, gd_n0, waviness=2.0, n0=N0):
+    """One-sided road-acceleration PSD (2 pi f)^4 G(f) [(m/s^2)^2/Hz].
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Temporal frequencies f [Hz], >= 0 (f = 0 only if w <= 4).
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    waviness : float, optional
+        Waviness w [-].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    ndarray
+        Acceleration PSD [(m/s^2)^2/Hz]; grows as f^2 for w = 2.
+
+    Examples
+    --------
+    >>> a = acceleration_psd([1.0, 2.0], 20.0, "C")
+    >>> float(a[1] / a[0])
+    4.0
+    """
+    return _derivative_psd(freq_hz, speed, gd_n0, waviness, n0, 2, "acceleration")
+
+
+def velocity_psd_level(gd_n0, speed, n0=N0):
+    """Level of the white road-velocity PSD for w = 2: (2 pi n0)^2 Gd(n0) V [(m/s)^2/Hz].
+
+    One-sided, per Hz.
+
+    Parameters
+    ----------
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    speed : float
+        Forward speed V [m/s], > 0.
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    float
+        G_v [(m/s)^2/Hz].
+
+    Examples
+    --------
+    >>> round(velocity_psd_level("A", 20.0), 12)
+    0.000126330936
+    """
+    n0 = _n0(n0)
+    return (2 * math.pi * n0) ** 2 * _as_gd_n0(gd_n0) * _speed(speed)
+
+
+def white_velocity_intensity(gd_n0, speed, n0=N0):
+    """Intensity W of the white noise that, as road velocity, gives the w = 2 road [m^2/s].
+
+    ``E[w(t) w(s)] = W delta(t - s)`` with W = G_v / 2 = 2 pi^2 n0^2 Gd(n0) V,
+    half the one-sided level of :func:`velocity_psd_level` (a unit-intensity
+    white noise has the one-sided PSD 2 per Hz).  Use it for Lyapunov
+    (covariance) computations with a road-velocity input.
+
+    Parameters
+    ----------
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    speed : float
+        Forward speed V [m/s], > 0.
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    float
+        W [m^2/s] ((m/s)^2 per Hz, two-sided).
+
+    Examples
+    --------
+    >>> math.isclose(white_velocity_intensity("A", 20.0), velocity_psd_level("A", 20.0) / 2)
+    True
+    """
+    n0 = _n0(n0)
+    return 2 * math.pi**2 * n0**2 * _as_gd_n0(gd_n0) * _speed(speed)
+
+
+def band_variance(gd_n0, n1, n2, waviness=2.0, n0=N0):
+    """Height variance of the road in the band n1 <= n <= n2 (closed form) [m^2].
+
+    ``integral Gd(n) dn = Gd(n0) n0^w (n2^(1-w) - n1^(1-w)) / (1 - w)``,
+    ``Gd(n0) n0 ln(n2/n1)`` for w = 1 and ``Gd(n0) n0^2 (1/n1 - 1/n2)`` for w = 2.
+
+    Parameters
+    ----------
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    n1, n2 : float
+        Band edges [cycles/m], 0 < n1 < n2.
+    waviness : float, optional
+        Waviness w [-].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    float
+        Variance [m^2].
+
+    Examples
+    --------
+    >>> round(band_variance("A", 0.01, 10.0), 12)  # 16e-6 * 0.01 * 99.9
+    1.5984e-05
+    """
+    n1, n2 = _band((n1, n2))
+    gd, w, n0 = _as_gd_n0(gd_n0), _waviness(waviness), _n0(n0)
+    return float(_band_integral(gd, n0, w, n1, n2))
+
+
+# --------------------------------------------------------------------------- harmonic profile
+
+
+def harmonic_components(gd_n0, band=(0.01, 10.0), n_waves=1000, waviness=2.0, n0=N0,
+                        spacing="log"):
+    """Spatial frequencies and amplitudes of the harmonic-superposition road.
+
+    The band is cut into ``n_waves`` bins [n_a, n_b] of width dn (equal in
+    log or in linear scale).  Each bin gets one cosine of amplitude
+    ``sqrt(2 Gd(n_i) dn)`` at the frequency n_i of the bin where Gd(n_i) dn is
+    the exact integral of Gd over the bin (the geometric mean sqrt(n_a n_b)
+    for w = 2).  The sum of the squared amplitudes over 2 is then exactly
+    :func:`band_variance` of the band.
+
+    Parameters
+    ----------
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    band : (float, float), optional
+        Spatial frequency band (n1, n2) [cycles/m], 0 < n1 < n2.
+    n_waves : int, optional
+        Number of cosines (bins), >= 1.
+    waviness : float, optional
+        Waviness w [-].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+    spacing : {"log", "linear"}, optional
+        Bin spacing.  "log" (default) resolves the low frequencies that carry
+        most of the variance with few waves; "linear" gives equal bins dn, the
+        classic form, which needs dn small against 1/(profile length) to
+        avoid a visibly repeating profile.
+
+    Returns
+    -------
+    n : ndarray
+        Spatial frequencies n_i [cycles/m], increasing.
+    amplitude : ndarray
+        Amplitudes sqrt(2 Gd(n_i) dn_i) [m].
+
+    Examples
+    --------
+    >>> n, amp = harmonic_components("A", n_waves=50)
+    >>> bool(np.isclose(np.sum(amp**2) / 2, band_variance("A", 0.01, 10.0), rtol=1e-12))
+    True
+    """
+    n1, n2 = _band(band)
+    gd, w, n0 = _as_gd_n0(gd_n0), _waviness(waviness), _n0(n0)
+    n_waves = _n_waves(n_waves)
+    spacing = check_choice(spacing, "spacing", _SPACINGS)
+    edges = np.geomspace(n1, n2, n_waves + 1) if spacing == "log" else np.linspace(
+        n1, n2, n_waves + 1)
+    a, b = edges[:-1], edges[1:]
+    integral = _band_integral(gd, n0, w, a, b)
+    n = n0 * (integral / ((b - a) * gd)) ** (-1.0 / w)  # Gd(n) (b - a) = integral
+    return n, np.sqrt(2.0 * integral)
+
+
+def _harmonic_sum(x, n, amplitude, phase):
+    """sum_i amplitude_i cos(2 pi n_i x + phase_i) at every x, in bounded-memory chunks."""
+    flat = x.ravel()
+    out = np.empty_like(flat)
+    rows = max(1, _CHUNK_ELEMENTS // n.size)
+    k = 2 * np.pi * n
+    for start in range(0, flat.size, rows):
+        chunk = flat[start:start + rows]
+        out[start:start + rows] = np.cos(np.outer(chunk, k) + phase) @ amplitude
+    return out.reshape(x.shape)
+
+
+def _harmonic_setup(gd_n0, band, n_waves, seed, waviness, n0, spacing):
+    n, amplitude = harmonic_components(gd_n0, band, n_waves, waviness, n0, spacing)
+    phase = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, n.size)
+    return n, amplitude, phase
+
+
+def harmonic_profile(x, gd_n0, band=(0.01, 10.0), n_waves=1000, seed=None, waviness=2.0,
+                     n0=N0, spacing="log"):
+    """Random road heights by harmonic superposition, h(x) = sum A_i cos(2 pi n_i x + phi_i).
+
+    A_i = sqrt(2 Gd(n_i) dn_i) from :func:`harmonic_components`, phases phi_i
+    uniform on [0, 2 pi) drawn from ``numpy.random.default_rng(seed)``.  The
+    ensemble variance is exactly :func:`band_variance` of the band.  The sum is
+    evaluated in chunks of x so the memory stays bounded for long profiles.
+
+    Parameters
+    ----------
+    x : array_like
+        Positions along the road [m], any shape and order.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    band : (float, float), optional
+        Spatial frequency band (n1, n2) [cycles/m].
+    n_waves : int, optional
+        Number of cosines.
+    seed : None, int or numpy.random.Generator, optional
+        Seed of the phases; the same seed gives the same profile.
+    waviness : float, optional
+        Waviness w [-].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+    spacing : {"log", "linear"}, optional
+        Bin spacing, see :func:`harmonic_components`.
+
+    Returns
+    -------
+    ndarray
+        Heights h(x) [m], shaped like ``x``.
+
+    Examples
+    --------
+    >>> x = np.linspace(0.0, 100.0, 1001)
+    >>> h = harmonic_profile(x, "C", seed=1)
+    >>> h.shape, bool(np.array_equal(h, harmonic_profile(x, "C", seed=1)))
+    ((1001,), True)
+    """
+    x = _positions(x)
+    n, amplitude, phase = _harmonic_setup(gd_n0, band, n_waves, seed, waviness, n0, spacing)
+    return _harmonic_sum(x, n, amplitude, phase)
+
+
+# --------------------------------------------------------------------------- shaping filter
+
+
+def shaping_filter_coefficients(speed, gd_n0, cutoff_n=0.01, n0=N0):
+    """Coefficients of the road shaping filter z' = -a z + b w (w of unit intensity).
+
+    a = 2 pi n_c V [1/s] and b = pi n0 sqrt(2 Gd(n0) V) [m/s^0.5], so that
+    white noise of unit intensity (E[w(t) w(s)] = delta(t - s)) gives the
+    one-sided PSD of :func:`shaping_filter_psd`, which equals the ISO 8608
+    w = 2 spectrum well above the cut-off frequency n_c V.
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    cutoff_n : float, optional
+        Cut-off spatial frequency n_c [cycles/m], > 0.
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    a : float
+        Pole magnitude 2 pi n_c V [1/s].
+    b : float
+        Input gain pi n0 sqrt(2 Gd(n0) V) [m/s^0.5].
+
+    Examples
+    --------
+    >>> a, b = shaping_filter_coefficients(20.0, "C")
+    >>> round(a, 6)
+    1.256637
+    """
+    v, gd, n0 = _speed(speed), _as_gd_n0(gd_n0), _n0(n0)
+    nc = check_positive(cutoff_n, "n_c", "cycles/m", label="cut-off spatial frequency",
+                        error=InputError)
+    return 2 * math.pi * nc * v, math.pi * n0 * math.sqrt(2 * gd * v)
+
+
+def shaping_filter_psd(freq_hz, speed, gd_n0, cutoff_n=0.01, n0=N0):
+    """One-sided PSD of the shaping-filter road, Gd(n0) n0^2 V / (f^2 + (n_c V)^2) [m^2/Hz].
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Temporal frequencies f [Hz], >= 0.
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    cutoff_n : float, optional
+        Cut-off spatial frequency n_c [cycles/m], > 0.
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    ndarray
+        G(f) [m^2/Hz].
+
+    Examples
+    --------
+    >>> bool(np.isclose(shaping_filter_psd(20.0, 20.0, "C"), temporal_psd(20.0, 20.0, "C"),
+    ...                 rtol=1e-4))
+    True
+    """
+    f = _frequencies(freq_hz, "frequency f", "Hz", allow_zero=True)
+    a, _ = shaping_filter_coefficients(speed, gd_n0, cutoff_n, n0)
+    v, gd, n0 = _speed(speed), _as_gd_n0(gd_n0), _n0(n0)
+    return gd * n0**2 * v / (f**2 + (a / (2 * math.pi)) ** 2)
+
+
+def _filter_samples(n_samples, dt, a, b, rng):
+    """Exact discretisation of z' = -a z + b w, started in its stationary distribution."""
+    phi = math.exp(-a * dt)
+    stationary = b * b / (2 * a)
+    innovation = stationary * -math.expm1(-2 * a * dt)  # b^2 (1 - e^{-2 a dt}) / (2 a)
+    xi = rng.standard_normal(n_samples)
+    xi[0] *= math.sqrt(stationary)
+    xi[1:] *= math.sqrt(innovation)
+    return signal.lfilter([1.0], [1.0, -phi], xi)
+
+
+def shaping_filter_profile(t, speed, gd_n0, cutoff_n=0.01, seed=None, n0=N0):
+    """Random road heights at times t from the first-order shaping filter [m].
+
+    Integrates z' = -a z + b w (see :func:`shaping_filter_coefficients`)
+    exactly over each step dt: z_{k+1} = e^{-a dt} z_k + xi_k with
+    xi_k ~ N(0, b^2 (1 - e^{-2 a dt}) / (2 a)), which is the dt -> 0 limit of
+    driving it with unit-intensity discrete white noise w_k ~ N(0, 1/dt);
+    z_0 is drawn from the stationary law N(0, b^2 / (2 a)), so the record is
+    stationary from its first sample.
+
+    Parameters
+    ----------
+    t : array_like
+        Uniformly spaced, increasing times [s] (at least 2).
+    speed : float
+        Forward speed V [m/s], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    cutoff_n : float, optional
+        Cut-off spatial frequency n_c [cycles/m], > 0.
+    seed : None, int or numpy.random.Generator, optional
+        Seed of the noise; the same seed gives the same profile.
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    ndarray
+        Heights z(t) [m].
+
+    Raises
+    ------
+    InputError
+        If t is not uniformly spaced, or for a bad speed, Gd(n0) or n_c.
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> z = shaping_filter_profile(t, 20.0, "C", seed=3)
+    >>> z.shape
+    (1000,)
+    """
+    t, dt = _uniform_time(t)
+    a, b = shaping_filter_coefficients(speed, gd_n0, cutoff_n, n0)
+    return _filter_samples(t.size, dt, a, b, np.random.default_rng(seed))
+
+
+# --------------------------------------------------------------------------- two wheels
+
+
+def front_rear_profiles(t, speed, wheelbase, gd_n0, *, method="harmonic", seed=None,
+                        band=(0.01, 10.0), n_waves=1000, waviness=2.0, cutoff_n=0.01,
+                        n0=N0, spacing="log"):
+    """Road heights under the front and rear wheels, the same road delayed by wheelbase/V.
+
+    The front wheel sees h(V t) and the rear wheel h(V t - wheelbase).
+
+    * ``method="harmonic"``: one harmonic road (:func:`harmonic_profile`, one
+      set of phases) evaluated at both position arrays: exact for any t.
+    * ``method="filter"``: one shaping-filter record
+      (:func:`shaping_filter_profile`) on the uniform time grid extended
+      backwards to t[0] - wheelbase/V.  When the delay wheelbase/V is an
+      integer multiple m of dt (to 1e-9 relative), the rear record is exactly
+      the front record delayed by m samples; otherwise the rear heights are
+      interpolated linearly between the samples, which slightly low-passes
+      the rear road (by a fraction of a sample delay).
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s]; uniformly spaced for ``method="filter"``.
+    speed : float
+        Forward speed V [m/s], > 0.
+    wheelbase : float
+        Wheelbase, the distance between the tyre contacts [m], > 0.
+    gd_n0 : float, str or RoadClass
+        Gd(n0) [m^3], or a road class (its geometric mean).
+    method : {"harmonic", "filter"}, optional
+        Profile generator.
+    seed : None, int or numpy.random.Generator, optional
+        Seed; the same seed gives the same pair of profiles.
+    band, n_waves, waviness, spacing : optional
+        Harmonic method only, see :func:`harmonic_profile`.
+    cutoff_n : float, optional
+        Filter method only, cut-off spatial frequency n_c [cycles/m].
+    n0 : float, optional
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    front, rear : ndarray
+        Heights under the front and the rear wheel [m], shaped like t.
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 2.0, 0.001)
+    >>> front, rear = front_rear_profiles(t, 20.0, 1.4, "C", method="filter", seed=0)
+    >>> bool(np.array_equal(rear[70:], front[:-70]))  # 1.4 m / 20 m/s = 70 samples
+    True
+    """
+    method = check_choice(method, "road profile method", _METHODS)
+    v = _speed(speed)
+    length = check_positive(wheelbase, "p", "m", label="wheelbase", error=InputError)
+    delay = length / v
+    if method == "harmonic":
+        t = _positions(t, "time t", "s")
+        n, amplitude, phase = _harmonic_setup(gd_n0, band, n_waves, seed, waviness, n0,
+                                              spacing)
+        x = v * t
+        return _harmonic_sum(x, n, amplitude, phase), _harmonic_sum(x - length, n, amplitude,
+                                                                    phase)
+    t, dt = _uniform_time(t)
+    a, b = shaping_filter_coefficients(v, gd_n0, cutoff_n, n0)
+    steps = delay / dt
+    m = round(steps)
+    exact = abs(steps - m) <= 1e-9 * max(1.0, steps)
+    if not exact:
+        m = math.ceil(steps)
+    z = _filter_samples(t.size + m, dt, a, b, np.random.default_rng(seed))
+    front = z[m:]
+    if exact:
+        return front, z[:t.size].copy()
+    t_ext = t[0] + (np.arange(t.size + m) - m) * dt
+    return front, np.interp(t - delay, t_ext, z)
