@@ -52,8 +52,10 @@ class VehicleModel:
     """
 
     def __init__(self, name, graph, preloads, schema, sets, default_set, coordinate_order,
-                 outputs, wheelbase=None, sketch=""):
+                 outputs, wheelbase=None, sketch="", layout=None):
         self.name, self.graph, self.schema = name, graph, schema
+        #: Node positions for drawing the graph (``{node: (x, y)}``), or None.
+        self.layout = layout
         self.sets, self.default_set, self.sketch = sets, default_set, sketch
         raw = formulate(graph, coordinate_order=coordinate_order)
         #: The equations with the static preloads kept as symbols (clearer to read).

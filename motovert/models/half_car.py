@@ -83,4 +83,5 @@ def build():
     """Build the bounce-pitch half-car model."""
     return VehicleModel("half_car", half_car_graph(), list(PRELOADS), SCHEMA, SETS, "sport",
                         ["z_s", "theta"], _outputs, wheelbase=sp.Symbol("a") + sp.Symbol("b"),
-                        sketch=__doc__)
+                        sketch=__doc__,
+        layout={"E": (0, 2), "D": (2, 2), "A": (-2, 2), "Pf": (2, 0), "Pr": (-2, 0), "Q": (0, -1)})

@@ -153,4 +153,6 @@ def build():
     return VehicleModel(
         "motorcycle", motorcycle_graph(), list(PRELOADS), SCHEMA, SETS, "sport",
         ["z_s", "theta", "z_uf", "z_ur"], _outputs,
-        wheelbase=sp.Symbol("a") + sp.Symbol("b"), sketch=__doc__)
+        wheelbase=sp.Symbol("a") + sp.Symbol("b"), sketch=__doc__,
+        layout={"E": (0, 3), "D": (2, 3), "A": (-2, 3), "B": (2, 1.5), "C": (-2, 1.5),
+                "Pf": (2, 0), "Pr": (-2, 0), "Q": (0, -1)})

@@ -82,4 +82,5 @@ def _outputs(model):
 def build():
     """Build the quarter-car model."""
     return VehicleModel("quarter_car", quarter_car_graph(), list(PRELOADS), SCHEMA, SETS,
-                        "sport", ["z_s", "z_u"], _outputs, sketch=__doc__)
+                        "sport", ["z_s", "z_u"], _outputs, sketch=__doc__,
+        layout={"S": (0, 3), "U": (0, 1.5), "P": (0, 0), "Q": (-1.5, 0.5)})
