@@ -1,0 +1,73 @@
+"""``motovert report``: one self-contained HTML page that reads like an engineer's report.
+
+:func:`build_report` computes every section through the analyses (compute first,
+render second) and returns the HTML and the numbers; :func:`write_report` writes
+``report.html`` and ``report.json`` into a folder safely (see
+:func:`motovert.report.writer.write_outputs`).
+"""
+
+import datetime
+import sys
+
+import motovert
+from motovert.report.html import page
+from motovert.report.sections import SECTIONS, Context
+from motovert.report.writer import dumps, write_outputs
+
+__all__ = ["build_report", "write_report", "Context"]
+
+
+def build_report(model="motorcycle", params=None, *, progress=None, **settings):
+    """Compute the report.
+
+    Parameters
+    ----------
+    model : str or VehicleModel
+    params : str, path, mapping or ParameterSet, optional
+    progress : callable, optional
+        Called as ``progress(i, n, heading)`` before each section.
+    **settings
+        Fields of :class:`Context` (``speed`` [m/s], ``road_classes``, ...).
+
+    Returns
+    -------
+    (str, dict)
+        The HTML page and the numbers of every section (``{anchor: data}``).
+    """
+    from motovert.lti import _model
+
+    model = _model(model)
+    ctx = Context(model=model, params=model.params(params), **settings)
+    rendered, data = [], {}
+    for i, (anchor, heading, build) in enumerate(SECTIONS):
+        if progress:
+            progress(i + 1, len(SECTIONS), heading)
+        html, numbers = build(ctx)
+        rendered.append((anchor, heading, html))
+        data[anchor] = numbers
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    meta = (f"model {model.name}, parameter set '{ctx.params.name}'; motovert "
+            f"{motovert.__version__}, {stamp}")
+    title = f"motovert report: {model.name} ({ctx.params.name})"
+    return page(title, rendered, meta), {"model": model.name, "params": ctx.params.name,
+                                         "sections": data}
+
+
+def _stderr_progress(i, n, heading):
+    print(f"[{i}/{n}] {heading}", file=sys.stderr, flush=True)
+
+
+def write_report(out_dir="report", model="motorcycle", params=None, *, force=False,
+                 progress=_stderr_progress, **settings):
+    """Build the report and write ``out_dir/report.html`` and ``out_dir/report.json``.
+
+    Returns the path of ``report.html``.
+    """
+    from motovert.report.writer import _check_target
+    from pathlib import Path
+
+    _check_target(Path(out_dir), force)  # refuse before spending time computing
+    html, data = build_report(model, params, progress=progress, **settings)
+    paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},
+                          force=force)
+    return paths[0]

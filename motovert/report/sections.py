@@ -1,0 +1,87 @@
+"""The report's sections: each computes through the analyses, then renders (html, data)."""
+
+from dataclasses import dataclass
+
+from motovert.report.html import figure, pre, table
+
+__all__ = ["Context", "SECTIONS"]
+
+
+@dataclass
+class Context:
+    """What every section needs: the model, its parameter set, the report's settings."""
+
+    model: object
+    params: object
+    speed: float = 20.0
+    road_classes: tuple = ("A", "B", "C", "D", "E")
+    bump_height: float = 0.03
+    bump_length: float = 0.5
+    controller: str = "lqr"
+
+
+def parameters(ctx):
+    rows = ctx.params.table()
+    notes = ctx.params.notes
+    html = table(["key", "value", "unit", "meaning"], rows,
+                 caption=f"parameter set '{ctx.params.name}' of {ctx.model.name}")
+    if notes:
+        html += pre(notes)
+    loads = ctx.model.static_loads(ctx.params)
+    load_rows = [(name, force, loads["sag"].get(name, "")) for name, force in
+                 loads["forces"].items() if name in loads["sag"]]
+    html += table(["element", "static force [N]", "static compression [m]"], load_rows,
+                  caption="static loads (the preloads that make q = 0 the equilibrium)")
+    return html, {"values": ctx.params.to_dict(), "static_loads": loads}
+
+
+def graph(ctx):
+    from motovert.plotting.graph import graph_plot
+
+    tree = ctx.model.eom.tree
+    ax = graph_plot(ctx.model.graph, ctx.model.layout, tree=tree)
+    html = figure(ax.figure, "the linear graph: solid edges are tree branches, dashed chords")
+    html += pre(str(tree) + "\n\nsketch:" + ctx.model.sketch)
+    B = tree.circuit_matrix()
+    rows = [[c.name, *map(int, row)] for c, row in zip(tree.chords, B, strict=True)]
+    html += table(["chord \\ branch", *tree.branch_names], rows,
+                  caption="circuit matrix B: x_chords = B x_branches; cutsets g_b = -B^T g_c")
+    return html, {"tree": tree.branch_names, "cotree": [c.name for c in tree.chords],
+                  "circuit_matrix": B.tolist()}
+
+
+def equations(ctx):
+    m = ctx.model
+    lin = m.linear
+    text = [str(m.raw_eom), "", "static preloads:"]
+    text += [f"  {k} = {v}" for k, v in m.preloads.items()]
+    text += ["", "linearised about the static equilibrium, M q'' + C q' + K q = "
+             "E_road r + E_road_vel r' + E_force u:"]
+    text += [f"{k} = {getattr(lin, k)}" for k in ("M", "C", "K", "E_road", "E_road_vel",
+                                                 "E_force")]
+    html = pre("\n".join(text))
+    html += "<details><summary>LaTeX</summary>" + pre(m.raw_eom.latex() + "\n\n" + lin.latex())
+    html += "</details>"
+    return html, {"coordinates": m.coordinates,
+                  "M": str(lin.M), "C": str(lin.C), "K": str(lin.K)}
+
+
+def modes(ctx):
+    from motovert.modal import modal_analysis
+
+    result = modal_analysis(ctx.model, ctx.params)
+    rows = [(m.name, m.undamped_frequency_hz, m.natural_frequency_hz, m.damped_frequency_hz,
+             m.damping_ratio) for m in result.modes]
+    html = table(["mode", "undamped [Hz]", "natural [Hz]", "damped [Hz]", "damping ratio [-]"],
+                 rows, caption="modes, sorted by natural frequency")
+    html += figure(result.plot().figure, "mode shapes (undamped, largest component +1)")
+    return html, result.to_dict()
+
+
+#: (anchor, heading, builder) in report order.
+SECTIONS = [
+    ("parameters", "Parameters", parameters),
+    ("graph", "Linear graph", graph),
+    ("equations", "Equations of motion", equations),
+    ("modes", "Modal analysis", modes),
+]

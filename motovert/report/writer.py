@@ -1,0 +1,57 @@
+"""Writing the report folder safely: never half-written, never someone else's files lost."""
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from motovert.errors import InputError
+
+__all__ = ["MARKER", "write_outputs"]
+
+#: A file that marks a folder as one motovert wrote, so it may be refreshed without --force.
+MARKER = ".motovert-report"
+
+
+def _check_target(out_dir, force):
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"report folder {str(out_dir)!r} exists and is not a folder")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / MARKER).exists() \
+            and not force:
+        raise InputError(f"report folder {str(out_dir)!r} holds files motovert did not write; "
+                         "choose another --out or pass --force to add the report to it")
+
+
+def write_outputs(out_dir, files, *, force=False):
+    """Write ``files`` (name -> text) into ``out_dir`` atomically.
+
+    Everything is first written to a temporary folder beside ``out_dir``; each
+    file is then moved into place with :func:`os.replace`, so a reader sees the
+    old or the new file, never a partial one.  Files in ``out_dir`` that are not
+    in ``files`` are left alone.
+
+    Raises
+    ------
+    InputError
+        If ``out_dir`` holds files of someone else's and ``force`` is False.
+    """
+    out_dir = Path(out_dir)
+    _check_target(out_dir, force)
+    parent = out_dir.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
+    try:
+        for name, text in {**files, MARKER: "written by motovert report\n"}.items():
+            (staging / name).write_text(text, encoding="utf-8")
+        out_dir.mkdir(exist_ok=True)
+        for name in [*files, MARKER]:
+            os.replace(staging / name, out_dir / name)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return [out_dir / name for name in files]
+
+
+def dumps(data):
+    """JSON text of the report's numbers (NaN refused)."""
+    return json.dumps(data, indent=2, allow_nan=False)
