@@ -24,6 +24,8 @@ def run(args):
         "coordinates": model.coordinates,
         "tree": model.eom.tree.branch_names,
         "cotree": [c.name for c in model.eom.tree.chords],
+        "circuit_matrix": model.eom.tree.circuit_matrix().tolist(),
+        "terminal_equations": {k: str(v) for k, v in model.raw_eom.terminal_equations.items()},
         "nonlinear": [str(eq) for eq in model.raw_eom.equations()],
         "preloads": {str(k): str(v) for k, v in model.preloads.items()},
         "linear": {k: str(getattr(lin, k)) for k in
@@ -31,10 +33,10 @@ def run(args):
         "latex": {"nonlinear": model.raw_eom.latex(), "linear": lin.latex()},
     }
     if args.latex:
-        text = model.raw_eom.latex() + "\n\n" + lin.latex()
+        text = model.raw_eom.summary_latex() + "\n\n" + lin.latex()
     else:
         preloads = [f"  {k} = {v}" for k, v in model.preloads.items()]
-        text = "\n".join([str(model.eom.tree), "", str(model.raw_eom),
+        text = "\n".join([model.raw_eom.summary(),
                           "with the static preloads (q = 0 is the static equilibrium):",
                           *preloads, "", "linearised about the static equilibrium:",
                           *(f"{k} = {getattr(lin, k)}" for k in

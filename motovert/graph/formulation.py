@@ -147,6 +147,26 @@ class EquationsOfMotion:
         """The equations of motion as LaTeX, one ``\\\\``-separated line per coordinate."""
         return " \\\\\n".join(vlatex(eq) for eq in self.equations())
 
+    def summary(self):
+        """Every intermediate as text: tree, circuit matrix, terminal equations, the EOM."""
+        tr = self.tree
+        chords = [c.name for c in tr.chords]
+        width = max(len(n) for n in [*tr.branch_names, *chords, "chord"]) + 1
+        head = "".join(f"{b:>{width}}" for b in tr.branch_names)
+        circuit = [f"{'chord':<{width}}{head}"] + [
+            f"{c:<{width}}" + "".join(f"{v:>{width}d}" for v in row)
+            for c, row in zip(chords, tr.circuit_matrix(), strict=True)]
+        terminal = [f"  {name}: {eq.lhs} = {eq.rhs}" for name, eq in
+                    self.terminal_equations.items()]
+        return "\n".join([str(tr), "", "circuit matrix B (x_chords = B x_branches; "
+                          "cutset equations g_branches = -B^T g_chords):", *circuit, "",
+                          "terminal equations:", *terminal, "", str(self)])
+
+    def summary_latex(self):
+        """Cutset and circuit equations, terminal equations and the EOM as LaTeX."""
+        terminal = " \\\\\n".join(vlatex(eq) for eq in self.terminal_equations.values())
+        return "\n\n".join([self.tree.to_latex(), terminal, self.latex()])
+
     def __str__(self):
         lines = [f"equations of motion of {self.graph.name or 'the graph'} "
                  f"(coordinates {', '.join(self.coordinates)}):"]
