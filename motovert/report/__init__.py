@@ -13,7 +13,7 @@ from pathlib import Path
 import motovert
 from motovert.report.html import page
 from motovert.report.sections import SECTIONS, Context
-from motovert.report.writer import _check_target, dumps, write_outputs
+from motovert.report.writer import check_target, dumps, write_outputs
 
 __all__ = ["build_report", "write_report", "Context"]
 
@@ -64,7 +64,7 @@ def write_report(out_dir="report", model="motorcycle", params=None, *, force=Fal
 
     Returns the path of ``report.html``.
     """
-    _check_target(Path(out_dir), force)  # refuse before spending time computing
+    check_target(Path(out_dir), force)  # refuse before spending time computing
     html, data = build_report(model, params, progress=progress, **settings)
     paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},
                           force=force)

@@ -8,13 +8,13 @@ from pathlib import Path
 
 from motovert.errors import InputError
 
-__all__ = ["MARKER", "write_outputs"]
+__all__ = ["MARKER", "check_target", "write_outputs", "dumps"]
 
 #: A file that marks a folder as one motovert wrote, so it may be refreshed without --force.
 MARKER = ".motovert-report"
 
 
-def _check_target(out_dir, force):
+def check_target(out_dir, force):
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"report folder {str(out_dir)!r} exists and is not a folder")
     if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / MARKER).exists() \
@@ -37,7 +37,7 @@ def write_outputs(out_dir, files, *, force=False):
         If ``out_dir`` holds files of someone else's and ``force`` is False.
     """
     out_dir = Path(out_dir)
-    _check_target(out_dir, force)
+    check_target(out_dir, force)
     parent = out_dir.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
