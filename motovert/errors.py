@@ -13,6 +13,7 @@ __all__ = [
     "MotovertError",
     "GraphError",
     "ParameterError",
+    "UnknownParameterError",
     "InputError",
     "UnstableSystemError",
     "ConvergenceError",
@@ -29,6 +30,13 @@ class GraphError(MotovertError, ValueError):
 
 class ParameterError(MotovertError, ValueError):
     """A physical parameter that is missing, unknown, non-finite or out of range."""
+
+
+class UnknownParameterError(ParameterError, KeyError):
+    """A parameter key that a set does not have (a ``KeyError`` too, so mappings behave)."""
+
+    def __str__(self):  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
 
 
 class InputError(MotovertError, ValueError):

@@ -232,13 +232,21 @@ def transfer_function(model, params=None, *, output, input, road="displacement",
     sys = state_space(model, params, inputs=[input], outputs=[output], road=road)
     tf = control.ss2tf(sys)
     num, den = (np.atleast_1d(np.squeeze(x)) for x in (tf.num[0][0], tf.den[0][0]))
-    num = np.where(np.abs(num) > tol * np.abs(num).max(initial=0), num, 0.0)
-    den = np.where(np.abs(den) > tol * np.abs(den).max(), den, 0.0)
-    num = np.trim_zeros(num, "f") if np.any(num) else np.array([0.0])
-    tf = control.tf(num, np.trim_zeros(den, "f"))
-    tf = control.minreal(tf, tol=np.sqrt(tol), verbose=False)
+    # Judge each coefficient c_k s^k by its size at the system's typical frequency w0,
+    # not by the raw coefficient: a denominator may span many decades.
+    w0 = abs(den[-1] / den[0]) ** (1.0 / (len(den) - 1)) if len(den) > 1 and den[-1] else 1.0
+    num, den = (_clean(c, w0, tol) for c in (num, den))
+    tf = control.minreal(control.tf(num, den), tol=np.sqrt(tol), verbose=False)
     return control.tf(tf.num[0][0], tf.den[0][0], inputs=[input], outputs=[output],
                       name=f"{output}/{input}")
+
+
+def _clean(coefficients, w0, tol):
+    """Zero the coefficients (highest power first) whose term at ``w0`` is below ``tol``."""
+    powers = np.arange(len(coefficients) - 1, -1, -1)
+    size = np.abs(coefficients) * w0 ** powers
+    kept = np.where(size > tol * size.max(initial=0), coefficients, 0.0)
+    return np.trim_zeros(kept, "f") if np.any(kept) else np.array([0.0])
 
 
 def symbolic_transfer_function(model, *, output, input, s=None):

@@ -22,7 +22,8 @@ ORDER = ["report", "modes", "equations", "params", "bode", "ride", "simulate", "
 
 
 def _subcommands():
-    found = [m.name for m in pkgutil.iter_modules(__path__) if m.name not in ("common",)]
+    found = [m.name for m in pkgutil.iter_modules(__path__)
+             if m.name not in ("common", "__main__")]
     return [n for n in ORDER if n in found] + sorted(n for n in found if n not in ORDER)
 
 
@@ -60,7 +61,3 @@ def main(argv=None):
         print(f"motovert {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

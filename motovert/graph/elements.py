@@ -51,13 +51,24 @@ __all__ = [
 ]
 
 
+def _sympify(value, name, unit, what):
+    """A sympy expression from a number or expression, or a ParameterError naming the value."""
+    if value is None or isinstance(value, (bool, list, tuple, dict, set)):
+        expr = None
+    else:
+        try:
+            expr = sp.sympify(value, strict=not isinstance(value, str))
+        except (sp.SympifyError, TypeError, SyntaxError):
+            expr = None
+    if not isinstance(expr, sp.Expr):
+        raise ParameterError(f"{what} {name} must be a number or a sympy expression "
+                             f"[{unit}], got {value!r}")
+    return expr
+
+
 def _param(value, name, unit, what, *, strict):
     """Sympify a parameter; if it is a number, check it is finite and in range."""
-    try:
-        expr = sp.sympify(value)
-    except (sp.SympifyError, TypeError) as exc:
-        raise ParameterError(f"{what} {name} must be a number or a sympy expression "
-                             f"[{unit}], got {value!r}") from exc
+    expr = _sympify(value, name, unit, what)
     if expr.is_number:
         number = complex(expr)
         if number.imag != 0 or not math.isfinite(number.real):
@@ -72,7 +83,7 @@ def _param(value, name, unit, what, *, strict):
 
 def _signed(value, name, unit, what):
     """Sympify a signed parameter (a preload, a force, an offset): finite if numeric."""
-    expr = sp.sympify(value)
+    expr = _sympify(value, name, unit, what)
     if expr.is_number:
         number = complex(expr)
         if number.imag != 0 or not math.isfinite(number.real):
@@ -190,7 +201,7 @@ class RigidArm(Element):
         super().__post_init__()
         if not isinstance(self.body, str):
             raise GraphError(f"rigid arm {self.name!r} must name its body, got {self.body!r}")
-        if len(self.r0) != 2:
+        if not isinstance(self.r0, (tuple, list)) or len(self.r0) != 2:
             raise GraphError(f"rigid arm {self.name!r}: r0 must be (x0, z0) [m], got {self.r0!r}")
         r0 = tuple(_signed(c, f"r0[{i}]", "m", f"rigid arm {self.name!r}")
                    for i, c in enumerate(self.r0))

@@ -319,9 +319,14 @@ def formulate(graph, tree=None, coordinate_order=None):
         {k: sp.sympify(v).xreplace(to_plain) for k, v in height.items()},
         plain,
     )
-    clash = {p.name for p in eom.parameters} & {s.name for s in [*signals.q, *signals.inputs]}
+    used = set()
+    for edge in graph.edges:
+        for value in edge.parameters().values():
+            used |= {sym.name for sym in sp.sympify(value).free_symbols}
+    clash = used & {s.name for s in [*signals.q, *signals.qd, *signals.qdd, *signals.inputs]}
     if clash:
-        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input names")
+        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input "
+                         "names")
     return eom
 
 

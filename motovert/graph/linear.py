@@ -108,6 +108,8 @@ class LinearModel:
     def jacobian(self, wrt, point=None):
         """``dR/d(wrt)`` at an operating point (default the reference configuration)."""
         point = self._reference if point is None else point
+        if not wrt:
+            return sp.zeros(len(self._q), 0)
         return self._at(self.eom.residuals.jacobian(wrt), point)
 
     @cached_property
@@ -154,8 +156,8 @@ class LinearModel:
         s = self.eom.signals
         point = self._reference if point is None else point
         expr = sp.Matrix([expr])
-        return {key: self._at(expr.jacobian(getattr(s, key)), point)
-                for key in ("q", "qd", "qdd", "road", "road_vel", "force")}
+        return {key: self._at(expr.jacobian(getattr(s, key)), point) if getattr(s, key)
+                else sp.zeros(1, 0) for key in ("q", "qd", "qdd", "road", "road_vel", "force")}
 
     def output_function(self, exprs):
         """Lambdify the linearised rows of many output expressions once.
@@ -194,11 +196,16 @@ class LinearModel:
 
     def latex(self):
         """The linear equations ``M q'' + C q' + K q = ...`` as LaTeX."""
+        from sympy.physics.vector import vlatex
+
         s = self.eom.signals
-        q = sp.Matrix(s.q)
-        lhs = (sp.latex(self.M) + sp.latex(sp.Matrix(s.qdd)) + " + " + sp.latex(self.C)
-               + sp.latex(sp.Matrix(s.qd)) + " + " + sp.latex(self.K) + sp.latex(q))
-        rhs = [sp.latex(E) + sp.latex(sp.Matrix(v)) for E, v in (
+
+        def vector(symbols):  # functions of time, so derivatives print with dots
+            return vlatex(sp.Matrix([self.eom._timed(x) for x in symbols]))
+
+        lhs = (sp.latex(self.M) + vector(s.qdd) + " + " + sp.latex(self.C) + vector(s.qd)
+               + " + " + sp.latex(self.K) + vector(s.q))
+        rhs = [sp.latex(E) + vector(v) for E, v in (
             (self.E_road, s.road), (self.E_road_vel, s.road_vel), (self.E_force, s.force)) if v]
         return lhs + " = " + (" + ".join(rhs) if rhs else "0")
 
@@ -267,6 +274,8 @@ class LinearModel:
         arrays = {}
         for name in sorted(names):
             try:
+                if values[name] is None:
+                    raise TypeError
                 arr = np.asarray(values[name], dtype=float)
             except (TypeError, ValueError):
                 raise ParameterError(f"parameter {name} must be a number, got "
@@ -274,6 +283,12 @@ class LinearModel:
             if not np.all(np.isfinite(arr)):
                 raise ParameterError(f"parameter {name} must be finite, got {values[name]}")
             arrays[name] = arr
+        try:
+            np.broadcast_shapes(*(a.shape for a in arrays.values()))
+        except ValueError:
+            shapes = ", ".join(f"{k} {a.shape}" for k, a in arrays.items() if a.ndim)
+            raise ParameterError(f"parameter arrays of shape {shapes} do not broadcast to "
+                                 "one shape") from None
         checks, fn = self._numeric["checks"]
         if fn is not None:
             evaluated = fn(*[arrays[p.name] for p in self.eom.parameters])
@@ -303,7 +318,12 @@ class LinearModel:
         residual, stiffness = self._numeric["residual"], self._numeric["stiffness"]
         for _ in range(max_iter):
             r = residual(*pvals, *np.moveaxis(q, -1, 0))[..., 0]
-            step = np.linalg.solve(stiffness(*pvals, *np.moveaxis(q, -1, 0)), r[..., None])
+            try:
+                step = np.linalg.solve(stiffness(*pvals, *np.moveaxis(q, -1, 0)), r[..., None])
+            except np.linalg.LinAlgError:
+                raise ConvergenceError(
+                    "no static equilibrium: the stiffness matrix is singular, so some load is "
+                    "carried by no spring (a zero stiffness, or a mass on dampers only)") from None
             q = q - step[..., 0]
             if np.all(np.abs(step) <= tol * (1 + np.abs(q))):
                 return q

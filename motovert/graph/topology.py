@@ -124,7 +124,7 @@ class LinearGraph:
         element's parameters).
         """
         ground = spec.get("ground")
-        if ground is None or ground == [] or ground == "":
+        if ground is None or (isinstance(ground, (list, tuple, str)) and len(ground) == 0):
             raise GraphError("the graph has no ground node: give exactly one 'ground'")
         if isinstance(ground, (list, tuple)):
             if len(ground) != 1:

@@ -23,7 +23,6 @@ _BUILDERS = {"motorcycle": motorcycle.build, "quarter_car": quarter_car.build,
 MODELS = tuple(_BUILDERS)
 
 
-@cache
 def get_model(name="motorcycle"):
     """The built-in model called ``name`` (formulated once per process, then cached).
 
@@ -41,4 +40,9 @@ def get_model(name="motorcycle"):
         For an unknown model name.
     """
     check_choice(name, "model", MODELS)
+    return _build(name)
+
+
+@cache
+def _build(name):
     return _BUILDERS[name]()

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from motovert._validate import check_nonnegative, check_positive
-from motovert.errors import ParameterError
+from motovert.errors import ParameterError, UnknownParameterError
 
 __all__ = ["Spec", "Schema", "ParameterSet"]
 
@@ -86,7 +86,7 @@ class ParameterSet(Mapping):
         try:
             return self._values[key]
         except KeyError:
-            raise ParameterError(f"unknown {self.schema.model} parameter {key!r}; valid: "
+            raise UnknownParameterError(f"unknown {self.schema.model} parameter {key!r}; valid: "
                                  f"{', '.join(self.schema)}") from None
 
     def __iter__(self):
