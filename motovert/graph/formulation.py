@@ -156,7 +156,7 @@ class EquationsOfMotion:
         circuit = [f"{'chord':<{width}}{head}"] + [
             f"{c:<{width}}" + "".join(f"{v:>{width}d}" for v in row)
             for c, row in zip(chords, tr.circuit_matrix(), strict=True)]
-        terminal = [f"  {name}: {eq.lhs} = {eq.rhs}" for name, eq in
+        terminal = [f"  {name}: {eq.lhs} = {self._timed(eq.rhs)}" for name, eq in
                     self.terminal_equations.items()]
         return "\n".join([str(tr), "", "circuit matrix B (x_chords = B x_branches; "
                           "cutset equations g_branches = -B^T g_chords):", *circuit, "",
@@ -164,7 +164,8 @@ class EquationsOfMotion:
 
     def summary_latex(self):
         """Cutset and circuit equations, terminal equations and the EOM as LaTeX."""
-        terminal = " \\\\\n".join(vlatex(eq) for eq in self.terminal_equations.values())
+        terminal = " \\\\\n".join(vlatex(sp.Eq(eq.lhs, self._timed(eq.rhs)))
+                                  for eq in self.terminal_equations.values())
         return "\n\n".join([self.tree.to_latex(), terminal, self.latex()])
 
     def __str__(self):
@@ -242,83 +243,80 @@ def formulate(graph, tree=None, coordinate_order=None):
         raise GraphError(f"two coordinates share a name: {names}")
     names = _order(names, coordinate_order)
 
-    timed = {n: sp.Function(n)(t) for n in names}
     road_names = [b.input for b in branches if isinstance(b, MotionDriver)]
     force_names = [c.input for c in chords if isinstance(c, ForceDriver) and c.input]
     dupes = sorted({n for n in road_names + force_names if (road_names + force_names).count(n) > 1})
     if dupes or set(road_names + force_names) & set(names):
         raise GraphError(f"input names must be unique and differ from coordinates: "
                          f"{dupes or sorted(set(road_names + force_names) & set(names))}")
-    roads = {n: sp.Function(n)(t) for n in road_names}
-    forces = {n: sp.Function(n)(t) for n in force_names}
+    signals, plain = _plain_symbols(names, road_names, force_names)
+    # Position, velocity and acceleration symbols of every coordinate and road input.
+    motion = {n: (q, qd, qdd) for n, q, qd, qdd in
+              zip(names, signals.q, signals.qd, signals.qdd, strict=True)}
+    motion |= {n: (r, rd, sp.Symbol(f"{n}_ddot")) for n, r, rd in
+               zip(road_names, signals.road, signals.road_vel, strict=True)}
+    force_of = dict(zip(force_names, signals.force, strict=True))
 
-    # Branch across variables: coordinates, prescribed inputs, rigid-arm kinematics.
-    x_branch = []
+    # Branch across variables and their derivatives: coordinates, inputs, arm kinematics.
+    # Derivatives come from the chain rule on plain symbols: no sympy diff in time.
+    xb, vb, ab = [], [], []
     for b in branches:
-        if isinstance(b, MotionDriver):
-            x_branch.append(roads[b.input])
-        elif isinstance(b, RigidArm):
-            x_branch.append(b.across(timed[bodies[b.body].angle]))
+        if isinstance(b, RigidArm):
+            theta, thetad, thetadd = motion[bodies[b.body].angle]
+            lever = b.lever(theta)
+            xb.append(b.across(theta))
+            vb.append(lever * thetad)
+            ab.append(lever * thetadd + lever.diff(theta) * thetad**2)
         else:
-            x_branch.append(timed[coordinate_of[b.name]])
-    x_branch = sp.Matrix(x_branch)
+            key = b.input if isinstance(b, MotionDriver) else coordinate_of[b.name]
+            for vector, value in zip((xb, vb, ab), motion[key], strict=True):
+                vector.append(value)
 
     # Circuit equations give the chords' across variables; terminal equations their forces.
-    circuit = sp.Matrix(tr.circuit_matrix())
-    x_chord = circuit * x_branch if chords else sp.zeros(0, 1)
-    g_chord, terminal = [], {}
-    for c, x in zip(chords, x_chord, strict=True):
+    circuit = tr.circuit_matrix()
+
+    def combine(row, values):
+        return sp.Add(*[int(c) * v for c, v in zip(row, values, strict=True) if c])
+
+    g_chord, terminal, through, across = [], {}, {}, {}
+    for c, row in zip(chords, circuit, strict=True):
+        x = combine(row, xb)
         if isinstance(c, ForceDriver):
-            g = c.value + (forces[c.input] if c.input else 0)
+            g = c.value + (force_of[c.input] if c.input else 0)
         else:
-            g = c.force(x, x.diff(t), x.diff(t, 2))
+            g = c.force(x, combine(row, vb), combine(row, ab))
         g_chord.append(g)
+        across[c.name], through[c.name] = x, g
         terminal[c.name] = sp.Eq(sp.Symbol(f"g_{c.name}"), g)
-    g_chord = sp.Matrix(g_chord)
 
     # Cutset equations give every branch's through variable from the chords'.
-    g_cutset = -(circuit.T * g_chord) if chords else sp.zeros(len(branches), 1)
-    residual_of, through, across = {}, {}, {}
+    residual_of = {}
     for j, b in enumerate(branches):
-        x = x_branch[j]
-        across[b.name] = x
-        through[b.name] = g_cutset[j]
+        g_cut = -combine(circuit[:, j], g_chord) if len(chords) else sp.Integer(0)
+        across[b.name], through[b.name] = xb[j], g_cut
         if b.name in coordinate_of:
-            own = b.force(x, x.diff(t), x.diff(t, 2))
+            own = b.force(xb[j], vb[j], ab[j])
             terminal[b.name] = sp.Eq(sp.Symbol(f"g_{b.name}"), own)
-            residual_of[coordinate_of[b.name]] = -(own - g_cutset[j])
-        elif isinstance(b, RigidArm):
-            terminal[b.name] = sp.Eq(sp.Symbol(f"x_{b.name}"), x)
+            residual_of[coordinate_of[b.name]] = g_cut - own
         else:
-            terminal[b.name] = sp.Eq(sp.Symbol(f"x_{b.name}"), x)
-    for c, x, g in zip(chords, x_chord, g_chord, strict=True):
-        across[c.name], through[c.name] = x, g
+            terminal[b.name] = sp.Eq(sp.Symbol(f"x_{b.name}"), xb[j])
 
     # Rotational cutset of each body: inertia torque plus the torques of its arms.
     for body in bodies.values():
-        theta = timed[body.angle]
-        arm_torque = sum((through[a.name] * a.lever(theta) for a in branches
-                          if isinstance(a, RigidArm) and a.body == body.name), sp.Integer(0))
-        residual_of[body.angle] = -(body.torque(theta.diff(t, 2)) - arm_torque)
+        theta, _, thetadd = motion[body.angle]
+        arm_torque = sp.Add(*[through[a.name] * a.lever(theta) for a in branches
+                              if isinstance(a, RigidArm) and a.body == body.name])
+        residual_of[body.angle] = arm_torque - body.torque(thetadd)
         terminal[f"{body.name}:rotation"] = sp.Eq(sp.Symbol(f"T_{body.name}"),
-                                                  body.torque(theta.diff(t, 2)))
+                                                  body.torque(thetadd))
 
     # Heights of all nodes from the tree paths.
-    paths = tr.path_matrix()
-    height = {node: sum((int(paths[i, j]) * x_branch[j] for j in range(len(branches))
-                         if paths[i, j]), sp.Integer(0))
-              for i, node in enumerate(graph.nodes)}
-
-    signals, to_plain, plain = _plain_symbols(names, timed, roads, forces)
-    residuals = sp.Matrix([residual_of[n] for n in names]).xreplace(to_plain)
-    eom = EquationsOfMotion(
-        graph, tr, names, signals, residuals,
-        {k: v.xreplace(to_plain) for k, v in across.items()},
-        {k: sp.sympify(v).xreplace(to_plain) for k, v in through.items()},
-        terminal,
-        {k: sp.sympify(v).xreplace(to_plain) for k, v in height.items()},
-        plain,
-    )
+    height = {node: combine(row, xb) for node, row in zip(graph.nodes, tr.path_matrix(),
+                                                           strict=True)}
+    residuals = sp.Matrix([residual_of[n] for n in names])
+    eom = EquationsOfMotion(graph, tr, names, signals, residuals, across,
+                            {k: sp.sympify(v) for k, v in through.items()}, terminal,
+                            {k: sp.sympify(v) for k, v in height.items()}, plain)
     used = set()
     for edge in graph.edges:
         for value in edge.parameters().values():
@@ -330,25 +328,21 @@ def formulate(graph, tree=None, coordinate_order=None):
     return eom
 
 
-def _plain_symbols(names, timed, roads, forces):
-    """Map functions of time and their derivatives to plain symbols (highest order first)."""
-    q = [sp.Symbol(n) for n in names]
-    qd = [sp.Symbol(f"{n}_dot") for n in names]
-    qdd = [sp.Symbol(f"{n}_ddot") for n in names]
-    road = [sp.Symbol(n) for n in roads]
-    road_vel = [sp.Symbol(f"{n}_dot") for n in roads]
-    force = [sp.Symbol(n) for n in forces]
-    to_plain = {}
-    for n, s, sd, sdd in zip(names, q, qd, qdd, strict=True):
-        f = timed[n]
-        to_plain[f.diff(t, 2)] = sdd
-        to_plain[f.diff(t)] = sd
-        to_plain[f] = s
-    for (n, f), s, sd in zip(roads.items(), road, road_vel, strict=True):
-        to_plain[f.diff(t, 2)] = sp.Symbol(f"{n}_ddot")
-        to_plain[f.diff(t)] = sd
-        to_plain[f] = s
-    for f, s in zip(forces.values(), force, strict=True):
-        to_plain[f] = s
-    plain = {v: k for k, v in to_plain.items()}
-    return Signals(q, qd, qdd, road, road_vel, force), to_plain, plain
+def _plain_symbols(names, road_names, force_names):
+    """Plain symbols of coordinates, inputs and derivatives, and their functions of time.
+
+    Returns the :class:`Signals` and a map from each plain symbol to its function of
+    time (``z_s_dot -> Derivative(z_s(t), t)``) for printing with dots.
+    """
+    signals = Signals(
+        q=[sp.Symbol(n) for n in names], qd=[sp.Symbol(f"{n}_dot") for n in names],
+        qdd=[sp.Symbol(f"{n}_ddot") for n in names], road=[sp.Symbol(n) for n in road_names],
+        road_vel=[sp.Symbol(f"{n}_dot") for n in road_names],
+        force=[sp.Symbol(n) for n in force_names])
+    plain = {}
+    for n in [*names, *road_names]:
+        f = sp.Function(n)(t)
+        plain |= {sp.Symbol(n): f, sp.Symbol(f"{n}_dot"): f.diff(t),
+                  sp.Symbol(f"{n}_ddot"): f.diff(t, 2)}
+    plain |= {sp.Symbol(n): sp.Function(n)(t) for n in force_names}
+    return signals, plain

@@ -39,13 +39,14 @@ def solve_preloads(eom, preloads):
     s = eom.signals
     at_rest = {**dict.fromkeys([*s.q, *s.qd, *s.qdd, *s.inputs], 0)}
     equations = [r.xreplace(at_rest) for r in eom.residuals]
+    names = ", ".join(u.name for u in unknowns)
     A, rhs = sp.linear_eq_to_matrix(equations, unknowns)
-    if A.rank() < len(unknowns):
-        raise GraphError("the preloads " + ", ".join(u.name for u in unknowns)
-                         + " are statically indeterminate: the static equations do not fix them")
     solution = sp.linsolve((A, rhs), unknowns)
     if not solution:
-        raise GraphError("no preloads " + ", ".join(u.name for u in unknowns)
-                         + " balance the static loads at the reference configuration")
+        raise GraphError(f"no preloads {names} balance the static loads at the reference "
+                         "configuration")
     (values,) = solution
-    return {u: sp.simplify(v) for u, v in zip(unknowns, values, strict=True)}
+    if any(v.free_symbols & set(unknowns) for v in values):
+        raise GraphError(f"the preloads {names} are statically indeterminate: the static "
+                         "equations do not fix them")
+    return {u: sp.factor(sp.cancel(v)) for u, v in zip(unknowns, values, strict=True)}
