@@ -217,7 +217,7 @@ def weighting_filter(name):
 
 
 def weighting_magnitude(name, freq_hz):
-    """Gain |W(j 2 pi f)| of an ISO 2631-1 weighting, from the Annex A formulas [-].
+    """Gain ``|W(j 2 pi f)|`` of an ISO 2631-1 weighting, from the Annex A formulas [-].
 
     Evaluated with numpy, factor by factor, for all frequencies at once.
 
@@ -231,7 +231,7 @@ def weighting_magnitude(name, freq_hz):
     Returns
     -------
     ndarray or float
-        |W| [-], shaped like ``freq_hz`` (a float for a scalar).
+        ``|W|`` [-], shaped like ``freq_hz`` (a float for a scalar).
 
     Examples
     --------
@@ -260,7 +260,7 @@ def weighting_magnitude(name, freq_hz):
 def weighted_rms_psd(freq_hz, acc_psd, weighting="Wk"):
     """Frequency-weighted RMS acceleration from a one-sided PSD [m/s^2].
 
-    a_w = sqrt(integral |W(f)|^2 G_a(f) df), by the trapezoid rule on the
+    ``a_w = sqrt(integral |W(f)|^2 G_a(f) df)``, by the trapezoid rule on the
     given frequency grid (so the band is the grid's span).
 
     Parameters

@@ -56,6 +56,9 @@ def main(argv=None):
     except MotovertError as exc:
         print(f"motovert {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # e.g. `motovert modes | head`: the reader left, not an error
+        sys.stderr.close()
+        return 0
     except OSError as exc:
         where = f" {exc.filename!r}" if exc.filename else ""
         print(f"motovert {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)

@@ -7,19 +7,19 @@ Its through variable ``g`` is the vertical force [N] the element exerts on its
 head node (the tail receives ``-g``).  With these conventions the terminal
 equations of the paper's Table 3 read:
 
-=================  =============================================  ==================
-element            terminal equation (force on the head)          tree / cotree
-=================  =============================================  ==================
-:class:`Mass`      g = -m z''  (tail is the ground; d'Alembert)   tree
-:class:`Body`      g = -m z'', and  T = -I theta''                tree
-:class:`RigidArm`  x = r_x0 sin(theta) + r_z0 (cos(theta) - 1)    tree (always)
-:class:`Spring`    g = F0 - k x                                   either
-:class:`Damper`    g = -c x'                                      either
-:class:`SpringDamper`  g = F0 - k x - c x'                        either
-:class:`Tire`      g = F0 - k x - c x'  (unilateral if asked)     either
-:class:`ForceDriver`   g = F(t)                                   cotree (always)
-:class:`MotionDriver`  x = r(t)                                   tree (always)
-=================  =============================================  ==================
+=====================  =============================================  ===============
+element                terminal equation (force on the head)          tree / cotree
+=====================  =============================================  ===============
+:class:`Mass`          g = -m z''  (tail is the ground; d'Alembert)   tree
+:class:`Body`          g = -m z'', and  T = -I theta''                tree
+:class:`RigidArm`      x = r_x0 sin(theta) + r_z0 (cos(theta) - 1)    tree (always)
+:class:`Spring`        g = F0 - k x                                   either
+:class:`Damper`        g = -c x'                                      either
+:class:`SpringDamper`  g = F0 - k x - c x'                            either
+:class:`Tire`          g = F0 - k x - c x'  (unilateral if asked)     either
+:class:`ForceDriver`   g = F(t)                                       cotree (always)
+:class:`MotionDriver`  x = r(t)                                       tree (always)
+=====================  =============================================  ===============
 
 ``F0`` is the preload [N]: the force the element pushes its ends apart with in
 the reference configuration.  A spring of free length ``L0`` mounted at length

@@ -1,0 +1,76 @@
+"""Sphinx configuration of the motovert documentation.
+
+Markdown pages (MyST) and an API reference from the numpydoc docstrings.  No
+network access is needed: no intersphinx, no remote images.  Build with::
+
+    python -m sphinx -W --keep-going -b html docs docs/_build/html
+"""
+
+import os
+import re
+import sys
+
+# Import the package from this checkout even when it is not installed.
+sys.path.insert(0, os.path.abspath(os.path.join(os.path.dirname(__file__), "..")))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")  # autodoc imports modules that may import pyplot
+
+project = "motovert"
+author = "the motovert developers"
+copyright = "motovert developers"
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "numpydoc",
+]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+
+myst_enable_extensions = ["dollarmath", "amsmath"]
+myst_heading_anchors = 3
+
+autodoc_member_order = "bysource"
+autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
+
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+
+nitpicky = False
+
+html_theme = "alabaster"
+html_static_path = []
+html_title = "motovert"
+
+
+# numpydoc turns the sections of function and class docstrings (Parameters, References,
+# ...) into rubrics, but leaves module docstrings alone, where a numpy-style section
+# ("References" underlined with dashes) would become a document section with a label
+# that clashes between pages.  Render those module sections as rubrics too.
+_UNDERLINE = re.compile(r"^\s*(-{3,}|={3,}|~{3,})\s*$")
+
+
+def _module_sections_as_rubrics(app, what, name, obj, options, lines):
+    if what != "module":
+        return
+    out, i = [], 0
+    while i < len(lines):
+        title = lines[i].strip()
+        underline = lines[i + 1] if i + 1 < len(lines) else ""
+        if title and _UNDERLINE.match(underline) and len(underline.strip()) >= len(title):
+            out += [f".. rubric:: {title}", ""]
+            i += 2
+        else:
+            out.append(lines[i])
+            i += 1
+    lines[:] = out
+
+
+def setup(app):
+    app.connect("autodoc-process-docstring", _module_sections_as_rubrics)
+    return {"parallel_read_safe": True}
