@@ -1,0 +1,108 @@
+"""Figures of an active-suspension comparison (passive against active)."""
+
+import numpy as np
+
+__all__ = ["comparison_plot", "transmissibility_plot", "rms_plot", "bump_plot", "pole_plot"]
+
+_PASSIVE = {"color": "0.4", "ls": "--", "label": "passive"}
+_ACTIVE = {"color": "C0", "ls": "-", "label": "active"}
+
+
+def _axes(ax, figsize=(6, 3.5)):
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize)
+    return ax
+
+
+def transmissibility_plot(result, output="acc_s", ax=None):
+    """Gain ``abs(H)`` from the road to ``output``, passive and active (log axes); the Axes."""
+    ax = _axes(ax)
+    if result.passive_tr is None:
+        ax.set_title(f"{output}: not analysed")
+        return ax
+    f = result.passive_tr.freq_hz
+    inp = result.passive_tr.input_labels[0]
+    ax.loglog(f, np.abs(result.passive_tr.get(output, inp)), **_PASSIVE)
+    ax.loglog(f, np.abs(result.active_tr.get(output, inp)), **_ACTIVE)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"|{output} / {inp}| [{result.passive_tr.unit(output, inp)}]")
+    ax.set_title(f"transmissibility: {output}")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+def rms_plot(result, ax=None):
+    """Ride RMS of the active vehicle relative to the passive one (bars, passive = 1)."""
+    ax = _axes(ax)
+    p, a = result.rms("passive"), result.rms("active")
+    if p is None or a is None:
+        ax.set_title("ride RMS: not analysed")
+        return ax
+    keys = [k for k in result.ride_outputs() if p[k] > 0]
+    ratios = [a[k] / p[k] for k in keys]
+    ax.bar(np.arange(len(keys)), ratios, color="C0")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xticks(np.arange(len(keys)), keys, rotation=45, ha="right", fontsize="small")
+    ax.set_ylabel("active / passive RMS [-]")
+    ax.set_title(f"ride RMS on ISO class {result.road.get('road_class')}, "
+                 f"{result.road.get('speed_m_s'):g} m/s")
+    return ax
+
+
+def bump_plot(result, output="acc_s", ax=None):
+    """Bump response of ``output``, passive and active, against time; returns the Axes."""
+    ax = _axes(ax)
+    if result.bump is None:
+        ax.set_title("bump: not simulated")
+        return ax
+    t = result.bump["t"]
+    ax.plot(t, result.bump["passive"][output], **_PASSIVE)
+    ax.plot(t, result.bump["active"][output], **_ACTIVE)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(output)
+    ax.set_title(f"cosine bump: {output}")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def pole_plot(result, ax=None):
+    """Closed-loop poles in the complex plane [rad/s]; returns the Axes."""
+    ax = _axes(ax, (4, 4))
+    p = np.asarray(result.closed_loop_poles)
+    ax.plot(p.real, p.imag, "x", color="C3", label="closed loop")
+    ax.axvline(0, color="k", lw=0.6)
+    ax.set_xlabel("Re [rad/s]")
+    ax.set_ylabel("Im [rad/s]")
+    ax.set_title("closed-loop poles" + (" (UNSTABLE)" if result.stable is False else ""))
+    return ax
+
+
+def comparison_plot(result, output="acc_s", fig=None):
+    """Four panels: transmissibility, RMS ratios, bump response, closed-loop poles.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+    output : str
+        Output shown in the transmissibility and bump panels.
+    fig : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if fig is None:
+        fig = plt.figure(figsize=(11, 7.5))
+    axes = fig.subplots(2, 2)
+    transmissibility_plot(result, output, ax=axes[0, 0])
+    rms_plot(result, ax=axes[0, 1])
+    bump_plot(result, output, ax=axes[1, 0])
+    pole_plot(result, ax=axes[1, 1])
+    fig.suptitle(f"{result.controller} on {result.model} ({result.params})")
+    fig.tight_layout()
+    return fig

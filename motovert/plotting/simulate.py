@@ -1,0 +1,95 @@
+"""Time-simulation figure: the paper's Figures 4-6 in one Figure of three panels."""
+
+import numpy as np
+
+__all__ = ["simulation_plot", "PANELS"]
+
+#: The panels drawn, in order: (title, y label, scale, candidate output groups).  The
+#: first group whose outputs the result holds is drawn; ``scale`` converts SI units.
+PANELS = (
+    ("suspension forces", "force [N]", 1.0,
+     (("susp_force_front", "susp_force_rear"), ("susp_force",))),
+    ("pitch angle", "pitch [deg]", 180.0 / np.pi,
+     (("theta",), ("tire_force",))),
+    ("displacements", "displacement [mm]", 1e3,
+     (("z_front", "z_rear"), ("z_s", "z_u"))),
+)
+
+_LABELS = {"susp_force_front": "front", "susp_force_rear": "rear", "susp_force": "suspension",
+           "theta": "pitch", "tire_force": "tyre load", "z_front": "front", "z_rear": "rear",
+           "z_s": "body", "z_u": "wheel"}
+
+
+def _shade(result, tyre):
+    tyres = sorted({item["tire"] for item in result.lift_off})
+    colours = ("tab:red", "tab:purple", "tab:brown", "tab:gray")
+    return colours[tyres.index(tyre) % len(colours)]
+
+
+def _group(result, groups):
+    for names in groups:
+        if all(n in result.outputs for n in names):
+            return names
+    return ()
+
+
+def simulation_plot(result, fig=None):
+    """Suspension forces [N], pitch angle [deg] and front/rear displacements [mm] vs time.
+
+    What the paper's Figures 4-6 draw, for any model: a panel is skipped where the
+    model has none of its outputs; a model without pitch (the quarter car) shows its
+    tyre load in the middle panel, and its body and wheel in the last.  Intervals with
+    a wheel off the ground (:attr:`SimulationResult.lift_off`) are shaded.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw into (cleared first); a new one by default.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One Axes per panel; each line's y data is the output times the panel's scale
+        (1 for N, 180/pi for rad -> deg, 1e3 for m -> mm).
+    """
+    import matplotlib.pyplot as plt
+
+    panels = []
+    for title, ylabel, scale, groups in PANELS:
+        names = _group(result, groups)
+        if names:
+            if title == "pitch angle" and names != ("theta",):
+                title, ylabel, scale = "tyre load", "force [N]", 1.0
+            panels.append((title, ylabel, scale, names))
+    if fig is None:
+        fig = plt.figure(figsize=(8, 2.4 * max(len(panels), 1) + 0.6))
+    else:
+        fig.clear()
+    axes = fig.subplots(max(len(panels), 1), 1, sharex=True, squeeze=False)[:, 0]
+    kind = "nonlinear" if result.nonlinear else "linear"
+    what = "absolute" if result.absolute else "deviation from static equilibrium"
+    for ax, (title, ylabel, scale, names) in zip(axes, panels, strict=False):
+        for name in names:
+            ax.plot(result.t, np.asarray(result.outputs[name]) * scale,
+                    label=_LABELS.get(name, name))
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize="medium")
+        ax.grid(True, lw=0.3)
+        if len(names) > 1:
+            ax.legend(fontsize="small", loc="upper right")
+        seen = set()
+        for item in result.lift_off:
+            tyre = item["tire"]
+            first = tyre not in seen and ax is axes[0]
+            seen.add(tyre)
+            ax.axvspan(item["start"], item["end"], color=_shade(result, tyre), alpha=0.15,
+                       lw=0, label=f"{tyre} lift-off" if first else None)
+    if result.lift_off:
+        axes[0].legend(fontsize="small", loc="upper right")
+    axes[-1].set_xlabel("time [s]")
+    road = result.road.get("kind", "")
+    fig.suptitle(f"{result.model} ({result.params}): {kind}, {road} road at "
+                 f"{result.speed:g} m/s ({what})", fontsize="medium")
+    fig.tight_layout()
+    return fig
