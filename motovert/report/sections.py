@@ -78,10 +78,57 @@ def modes(ctx):
     return html, result.to_dict()
 
 
+def bode(ctx):
+    from motovert.frequency import transmissibility
+    from motovert.plotting.frequency import bode_plot
+
+    per_wheel = transmissibility(ctx.model, ctx.params)
+    html = figure(bode_plot(per_wheel), "transmissibilities from each road input (Hz)")
+    data = {"per_wheel": per_wheel.to_dict()}
+    rows = [(o, i, *per_wheel.peak(o, i)) for o in per_wheel.output_labels
+            for i in per_wheel.input_labels]
+    if len(ctx.model.road_inputs) == 2:
+        single = transmissibility(ctx.model, ctx.params, speed=ctx.speed)
+        html += figure(bode_plot(single), f"one road seen by both wheels at V = {ctx.speed:g} "
+                       f"m/s (exact wheelbase delay {single.delay_s * 1e3:.1f} ms)")
+        rows += [(o, f"road at {ctx.speed:g} m/s", *single.peak(o, "road"))
+                 for o in single.output_labels]
+        data["single_road"] = single.to_dict()
+    html += table(["output", "input", "peak gain", "at [Hz]"], rows,
+                  caption="peaks of the transmissibilities")
+    return html, data
+
+
+def ride(ctx):
+    from motovert.ride import ride_response, ride_sweep
+
+    sweep = ride_sweep(ctx.model, ctx.params, speeds=[ctx.speed],
+                       road_classes="".join(ctx.road_classes))
+    rows = sweep.rows()
+    cols = [c for c in ("rms_acc_s", "weighted_acc_wk", "rms_acc_theta", "rms_travel_front",
+                        "rms_travel_rear", "rms_travel", "tire_load_ratio_front",
+                        "tire_load_ratio_rear", "tire_load_ratio_wheel",
+                        "lift_off_probability_front", "lift_off_probability_rear",
+                        "lift_off_probability_wheel", "comfort") if c in rows[0]]
+    html = table(["class", *cols], [(r["road_class"], *(r[c] for c in cols)) for r in rows],
+                 caption=f"ride on ISO 8608 roads (class geometric means) at V = {ctx.speed:g} "
+                         "m/s: RMS [SI units], Wk-weighted a_w [m/s^2], ISO 2631 comfort")
+    detail = ride_response(ctx.model, ctx.params, road_class=ctx.road_classes[2]
+                           if len(ctx.road_classes) > 2 else ctx.road_classes[0],
+                           speed=ctx.speed)
+    html += figure(detail.plot(), f"output PSDs on a class {detail.road_class} road")
+    html += f"<p class='note'>Integration band {detail.band_hz[0]:g}-{detail.band_hz[1]:g} Hz "
+    html += "with analytic tails; absolute displacements are band-limited (ISO roads have "
+    html += "unbounded displacement variance).</p>"
+    return html, {"sweep": sweep.to_dict(), "detail": detail.to_dict()}
+
+
 #: (anchor, heading, builder) in report order.
 SECTIONS = [
     ("parameters", "Parameters", parameters),
     ("graph", "Linear graph", graph),
     ("equations", "Equations of motion", equations),
     ("modes", "Modal analysis", modes),
+    ("bode", "Frequency response", bode),
+    ("ride", "Ride on ISO 8608 roads", ride),
 ]
