@@ -8,6 +8,7 @@ from motovert.plotting.frequency import bode_plot
 from motovert.plotting.graph import circular_layout, graph_plot
 from motovert.plotting.modal import mode_shape_plot
 from motovert.plotting.ride import psd_plot, sweep_plot
+from motovert.plotting.simulate import simulation_plot
 
 __all__ = ["bode_plot", "circular_layout", "graph_plot", "mode_shape_plot", "psd_plot",
-           "sweep_plot"]
+           "simulation_plot", "sweep_plot"]

@@ -1,0 +1,87 @@
+"""Time simulation: bumps, steps, sine sweeps and random roads, linear and nonlinear.
+
+The road is a function of distance (:mod:`motovert.profiles`, or :class:`RandomRoad` for
+an ISO 8608 random road) sampled at the speed V under each wheel: the front wheel is at
+x = 0 at t = 0 and the rear wheel meets every point (a + b) / V later.
+
+* :func:`simulate_linear`: the linearised model through python-control's
+  ``forced_response`` (tyre damping realised properly, see :mod:`motovert.simulate.linear`);
+* :func:`simulate_nonlinear`: the exact equations (pitch through sin/cos of the rigid
+  arms) with unilateral tyres, through ``scipy.integrate.solve_ivp``;
+* :func:`simulate`: either, by a flag.
+
+Both return a :class:`SimulationResult`: every named output of the model against time,
+deviations from the static equilibrium by default, with ``max``/``min``/``peak``/``rms``
+summaries, the lift-off intervals, ``to_dict()``, ``to_csv()`` and ``plot()``.
+
+Examples
+--------
+>>> from motovert.profiles import CosineBump
+>>> from motovert.simulate import simulate
+>>> res = simulate("motorcycle", road=CosineBump(0.02, 0.5), speed=10.0, duration=1.0)
+>>> sorted(res.to_dict())[:6]
+['absolute', 'dt', 'lift_off', 'max', 'min', 'model']
+"""
+
+from motovert.simulate._common import check_time_step, fastest_mode, time_grid
+from motovert.simulate.linear import simulate_linear
+from motovert.simulate.nonlinear import (
+    METHODS,
+    NonlinearSystem,
+    nonlinear_system,
+    simulate_nonlinear,
+)
+from motovert.simulate.result import SimulationResult, lift_off_intervals
+from motovert.simulate.roads import ROAD_KINDS, RandomRoad, RoadSignals, road_from_spec
+
+__all__ = [
+    "simulate",
+    "simulate_linear",
+    "simulate_nonlinear",
+    "SimulationResult",
+    "RandomRoad",
+    "RoadSignals",
+    "road_from_spec",
+    "ROAD_KINDS",
+    "time_grid",
+    "check_time_step",
+    "fastest_mode",
+    "lift_off_intervals",
+    "nonlinear_system",
+    "NonlinearSystem",
+    "METHODS",
+]
+
+
+def simulate(model, params=None, *, road, speed, duration, dt=1e-3, nonlinear=False,
+             x0=None, forces=None, absolute=False, **options):
+    """Simulate a model over a road: :func:`simulate_linear`, or with ``nonlinear=True``
+    :func:`simulate_nonlinear` (``options`` go to it: unilateral, method, rtol, atol,
+    max_step).
+
+    Parameters
+    ----------
+    model : VehicleModel or str
+    params : str, path, mapping or ParameterSet, optional
+    road : Profile
+        The road profile (the front wheel at x = 0 at t = 0).
+    speed : float
+        Forward speed V > 0 [m/s].
+    duration : float
+        Simulated time T > 0 [s].
+    dt : float, optional
+        Output time step [s] (default 1 ms), at most 1/(10 f_max).
+    nonlinear : bool, optional
+        Integrate the nonlinear equations with unilateral tyres (default False).
+    x0, forces, absolute
+        See :func:`simulate_linear`.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    common = dict(road=road, speed=speed, duration=duration, dt=dt, x0=x0, forces=forces,
+                  absolute=absolute)
+    if nonlinear:
+        return simulate_nonlinear(model, params, **common, **options)
+    return simulate_linear(model, params, **common, **options)

@@ -1,0 +1,183 @@
+"""Linear time simulation through python-control's ``forced_response``.
+
+The model is realised in the road-displacement form of :func:`motovert.lti.state_space`:
+states ``x = [q, p]`` with ``p = q' - M^-1 E_v r``, so tyre damping (the road velocity
+``r'`` in the tyre force) needs no differentiator: a sharp step in r makes q' jump by
+``M^-1 E_v dr``, the tyre damper's impulse, by itself.  ``forced_response`` integrates
+exactly for inputs linear between the samples.  Outputs that depend on the road velocity
+directly (the load of a damped tyre) have no proper realisation; they are evaluated from
+the states and the profile's exact road velocity ``V dr/dx`` instead, with the same
+linearised output rows.
+"""
+
+from functools import lru_cache
+
+import control
+import numpy as np
+
+from motovert.errors import InputError
+from motovert.lti import state_space
+from motovert.simulate._common import prepare, static_offsets, tyre_edges
+from motovert.simulate.result import SimulationResult, lift_off_intervals
+
+__all__ = ["simulate_linear"]
+
+
+@lru_cache(maxsize=32)
+def _tyre_function(model):
+    """Linearised rows of every tyre's dynamic force (lambdified once per model)."""
+    tyres = tyre_edges(model)
+    if not tyres:
+        return None
+    return model.linear.output_function([model.eom.through[e.name] for e, _, _ in tyres])
+
+
+def _rows_apply(rows, q, qd, qdd, r, rd, u):
+    """Evaluate linearised output rows on signal histories (each shaped (n, N))."""
+    y = rows["q"] @ q + rows["qd"] @ qd + rows["qdd"] @ qdd
+    if r.size:
+        y = y + rows["road"] @ r + rows["road_vel"] @ rd
+    if u.size:
+        y = y + rows["force"] @ u
+    return y
+
+
+def road_summary(profile):
+    """``profile.to_dict()``, with a sampled profile's points replaced by their count."""
+    spec = profile.to_dict()
+    if "x" in spec and "h" in spec:
+        return {"kind": spec["kind"], "points": len(spec["x"]), "x_start": spec["x"][0],
+                "x_end": spec["x"][-1]}
+    return spec
+
+
+def simulate_linear(model, params=None, *, road, speed, duration, dt=1e-3, x0=None,
+                    forces=None, absolute=False, substeps=1, check_dt=True):
+    """Simulate the linearised model riding over a road profile at constant speed.
+
+    Parameters
+    ----------
+    model : VehicleModel or str
+        A model or the name of a built-in one.
+    params : str, path, mapping or ParameterSet, optional
+        Parameter set (default: the model's default set).
+    road : Profile
+        The road (:mod:`motovert.profiles` or :class:`~motovert.simulate.RandomRoad`).
+        The front wheel is at x = 0 at t = 0; the rear wheel meets every point of the
+        road (a + b) / V later.
+    speed : float
+        Forward speed V > 0 [m/s].
+    duration : float
+        Simulated time T > 0 [s].
+    dt : float, optional
+        Output time step [s] (default 1 ms); at most 1 / (10 f_max) with f_max the
+        fastest mode [Hz].
+    x0 : array_like or dict, optional
+        Initial state ``[q, q']`` (deviations from the static equilibrium [m, rad] and
+        their rates), before any road jump at t = 0; or a dict ``{"z_s": .., "z_s_dot":
+        ..}`` (missing entries 0).  Default: the static equilibrium on the road heights
+        just before t = 0 (rest on a flat road at height 0).
+    forces : dict of str -> callable, optional
+        Actuator forces ``name -> f(t)`` [N] (default none).
+    absolute : bool, optional
+        Include the static values (static loads, sag) in the outputs (default False:
+        deviations from the static equilibrium).
+    substeps : int, optional
+        Run ``forced_response`` on the finer step dt / substeps and keep every
+        ``substeps``-th sample (default 1).  ``forced_response`` takes the inputs as
+        linear between its samples; for a road component of angular frequency omega
+        at the wheel that costs a relative error up to ``(omega dt)^2 / 8`` (2e-3 for a
+        0.5 m bump at 10 m/s and dt = 1 ms), divided by ``substeps**2``.
+    check_dt : bool, optional
+        Check dt against the fastest mode (default True).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    InputError
+        For a bad duration, time step, speed, road, initial state or force input.
+
+    Examples
+    --------
+    >>> from motovert.profiles import CosineBump
+    >>> res = simulate_linear("quarter_car", road=CosineBump(0.01, 0.5), speed=10.0,
+    ...                       duration=1.0, dt=1e-3)
+    >>> round(res.max("z_s") * 1e3, 2)   # the body rises by [mm]
+    4.09
+    """
+    s = prepare(model, params, road, speed, duration, dt, x0, forces, check_dt)
+    model, num = s.model, s.numeric
+    n = len(model.coordinates)
+    Minv = np.linalg.inv(num.M)
+    G = Minv @ num.E_road_vel
+    r_before = s.road.before(0.0)
+    if s.x0 is None:
+        q0 = np.linalg.solve(num.K, num.E_road @ r_before)
+        qd0 = np.zeros(n)
+    else:
+        q0, qd0 = s.x0
+    p0 = qd0 - G @ r_before
+    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) \
+            or substeps < 1:
+        raise InputError(f"substeps must be a whole number >= 1, got {substeps!r}")
+    if substeps == 1:
+        t_run, r, u = s.t, s.r, s.u
+    else:
+        t_run = np.arange((s.t.size - 1) * substeps + 1) * (s.dt / substeps)
+        r = s.road.sample(t_run)[0]
+        u = np.array([np.zeros(t_run.size) if f is None else [f(x) for x in t_run]
+                      for f in s.force_funcs], dtype=float).reshape(-1, t_run.size)
+    sys = state_space(model, s.pset, road="displacement")
+    resp = control.forced_response(sys, t_run, np.vstack([r, u]),
+                                   initial_state=np.concatenate([q0, p0]), squeeze=False)
+    keep = slice(None, None, substeps)
+    states = np.asarray(resp.states)[:, keep]
+    q, qd = states[:n], states[n:] + G @ s.r
+    qdd = Minv @ (-num.K @ q - num.C @ qd + num.E_road @ s.r + num.E_road_vel @ s.rd
+                  + num.E_force @ s.u)
+    y_sys = np.asarray(resp.outputs).reshape(len(sys.output_labels), -1)[:, keep]
+    maps = model.output_maps(num)
+    missing = [k for k in model.output_names if k not in sys.output_labels]
+    outputs = {}
+    if missing:
+        idx = [model.output_names.index(k) for k in missing]
+        rows = {k: v[idx] for k, v in maps.items()}
+        extra = dict(zip(missing, _rows_apply(rows, q, qd, qdd, s.r, s.rd, s.u), strict=True))
+    for name in model.output_names:
+        if name in sys.output_labels:
+            outputs[name] = y_sys[sys.output_labels.index(name)].copy()
+        else:
+            outputs[name] = extra[name]
+
+    lift = []
+    tyre_fn = _tyre_function(model)
+    if tyre_fn is not None:
+        dyn = _rows_apply(tyre_fn(num), q, qd, qdd, s.r, s.rd, s.u)
+        for (edge, label, _), f in zip(tyre_edges(model), dyn, strict=True):
+            load = float(num.static_forces[edge.name]) + f
+            lift += lift_off_intervals(s.t, load, label, edge.name)
+    lift.sort(key=lambda item: item["start"])
+    static = static_offsets(model, s.values, num)
+    if absolute:
+        outputs = {k: v + static[k] for k, v in outputs.items()}
+    return _result(s, outputs, static, lift, q, qd, nonlinear=False, absolute=absolute,
+                   info={"method": "control.forced_response", "substeps": substeps,
+                         "dt_limit": s.dt_limit})
+
+
+def _result(s, outputs, static, lift, q, qd, *, nonlinear, absolute, info):
+    model = s.model
+    inputs = {name: s.r[i] for i, name in enumerate(model.road_inputs)}
+    inputs.update({f"{name}_vel": s.rd[i] for i, name in enumerate(model.road_inputs)})
+    inputs.update({name: s.u[i] for i, name in enumerate(model.force_inputs)})
+    states = {c: q[i] for i, c in enumerate(model.coordinates)}
+    states.update({f"{c}_dot": qd[i] for i, c in enumerate(model.coordinates)})
+    return SimulationResult(
+        t=s.t, outputs=outputs, units={k: o.unit for k, o in model.outputs.items()},
+        static=static, nonlinear=nonlinear, lift_off=lift, absolute=absolute,
+        model=model.name, params=s.pset.name, road=road_summary(s.road.profile),
+        speed=s.road.speed, inputs=inputs, states=states,
+        info={**info, "tires": [label for _, label, _ in tyre_edges(model)]})

@@ -1,0 +1,398 @@
+"""Nonlinear time simulation: the graph's exact equations with unilateral tyres, by solve_ivp.
+
+The equations ``M(q) q'' = f(q, q', r, r', u)`` of :attr:`VehicleModel.eom` are exact in
+the pitch (the rigid arms move through sin and cos) and carry the static preloads, so
+q = 0 is the static equilibrium.  To let a tyre leave the ground they are formulated a
+second time from a copy of the graph in which every :class:`~motovert.graph.Tire` is a
+force driver with its force ``F_i`` as an input symbol: ``M(q) q'' = f*(q, q', r, r', u, F)``.
+Each tyre's total force ``F_i = F0_i - k_i x_i - c_i x_i'`` (static preload included)
+comes from its own terminal equation; with unilateral contact the integrator feeds
+``max(F_i, 0)``: a tyre cannot pull, the wheel lifts off.  Everything is lambdified once
+per model and cached; the parameters are arguments, bound at call time.
+
+Road jumps (a sharp step) are stepped across exactly: the integration stops at the jump,
+and a damped tyre gives the wheel its impulse ``c_t dr`` (only pushing, if unilateral).
+"""
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+from motovert._validate import check_choice, check_positive
+from motovert.errors import ConvergenceError, InputError
+from motovert.graph import ForceDriver, LinearGraph, Tire, formulate
+from motovert.graph.linear import lambdify_array
+from motovert.simulate._common import prepare, static_offsets, tyre_edges
+from motovert.simulate.linear import _result
+from motovert.simulate.result import lift_off_intervals
+from motovert.simulate.roads import HermiteTable, RandomRoad
+
+__all__ = ["simulate_nonlinear", "nonlinear_system", "NonlinearSystem", "METHODS"]
+
+#: ``solve_ivp`` methods accepted.
+METHODS = ("RK45", "DOP853", "LSODA", "Radau", "BDF")
+
+#: How the integrator evaluates the road (see :func:`simulate_nonlinear`).
+ROAD_EVALS = ("auto", "exact", "table")
+
+
+@dataclass(frozen=True)
+class NonlinearSystem:
+    """The nonlinear equations of a model, lambdified once (see :func:`nonlinear_system`).
+
+    Every function takes nested argument lists: ``forcing(q, qd, r, rd, u, F, p)``
+    returns f* (length n), ``tyres(q, qd, r, rd, p)`` the total tyre forces F [N],
+    ``mass(q, p)`` the mass matrix M(q); the ``*_array`` versions broadcast over time
+    samples.  ``p`` is the list of parameter values in the order of ``parameters``.
+    """
+
+    parameters: list
+    n: int
+    n_road: int
+    n_force: int
+    tyre_names: list
+    constant_mass: bool
+    mass: object
+    forcing: object
+    tyres: object
+    mass_array: object
+    forcing_array: object
+    tyres_array: object
+    outputs_array: object
+    jump_maps: object
+
+
+def _tyre_graph(model, symbols):
+    """A copy of the model's graph with each tyre replaced by a force driver."""
+    g0 = model.graph
+    graph = LinearGraph(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
+    for edge in g0.edges:
+        if isinstance(edge, Tire):
+            graph.add(ForceDriver(edge.name, edge.tail, edge.head, input=symbols[edge.name]))
+        else:
+            graph.add(edge)
+    return graph
+
+
+@lru_cache(maxsize=32)
+def nonlinear_system(model):
+    """Lambdify the nonlinear equations of ``model`` once (cached per model).
+
+    Returns
+    -------
+    NonlinearSystem
+    """
+    eom = model.eom
+    s = eom.signals
+    tyres = [e for e, _, _ in tyre_edges(model)]
+    taken = {x.name for x in [*s.q, *s.inputs, *eom.parameters]}
+    symbols = {}
+    for e in tyres:
+        name = f"{e.name}__load"
+        while name in taken:
+            name += "_"
+        symbols[e.name] = name
+    if tyres:
+        star = formulate(_tyre_graph(model, symbols), tree=eom.tree.branch_names,
+                         coordinate_order=model.coordinates).substitute(model.preloads)
+    else:
+        star = eom
+    F = [sp.Symbol(symbols[e.name]) for e in tyres]
+    u = list(s.force)
+    p = list(eom.parameters)
+    q, qd, r, rd = list(s.q), list(s.qd), list(s.road), list(s.road_vel)
+    mass = star.mass_matrix
+    forcing = star.forcing
+    extra = (forcing.free_symbols | mass.free_symbols) - set([*q, *qd, *r, *rd, *u, *F, *p])
+    if extra:
+        raise InputError(f"the nonlinear equations of {model.name!r} hold unknown symbol(s) "
+                         f"{', '.join(sorted(x.name for x in extra))}")
+    loads = [eom.through[e.name] for e in tyres]
+    # Outputs: a tyre's load is its (clipped) force F_i, everything else as the model says.
+    out_exprs = []
+    for o in model.outputs.values():
+        expr = sp.sympify(o.expr)
+        for load, f in zip(loads, F, strict=True):
+            if sp.expand(expr - load) == 0:
+                expr = f
+                break
+        out_exprs.append(expr)
+    qdd = list(s.qdd)
+    fargs = [q, qd, r, rd, u, F, p]
+    flat = [*q, *qd, *r, *rd, *u, *F, *p]
+    jump = [forcing.jacobian(rd) if rd else None, forcing.jacobian(F) if F else None,
+            sp.Matrix(loads).jacobian(rd) if (F and rd) else None]
+    return NonlinearSystem(
+        parameters=[x.name for x in p], n=len(q), n_road=len(r), n_force=len(u),
+        tyre_names=[e.name for e in tyres],
+        constant_mass=not (mass.free_symbols & set(q)),
+        mass=sp.lambdify([q, p], mass, modules="numpy", cse=True),
+        forcing=sp.lambdify(fargs, list(forcing), modules="math", cse=True),
+        tyres=sp.lambdify([q, qd, r, rd, p], loads, modules="math", cse=True),
+        mass_array=lambdify_array([*q, *p], mass),
+        forcing_array=lambdify_array(flat, forcing),
+        tyres_array=lambdify_array([*q, *qd, *r, *rd, *p], loads) if loads else None,
+        outputs_array=lambdify_array([*q, *qd, *qdd, *r, *rd, *u, *F, *p], out_exprs),
+        jump_maps=[None if m is None else lambdify_array(flat, m) for m in jump],
+    )
+
+
+def _clip(loads, unilateral):
+    return [f if f > 0.0 else 0.0 for f in loads] if unilateral else loads
+
+
+def _equilibrium(sys, pv, r0, unilateral, K):
+    """Static equilibrium on the constant road r0: q with f*(q, 0, r0, 0, 0, F(q)) = 0."""
+    q = np.zeros(sys.n)
+    zeros, rl = [0.0] * sys.n, list(map(float, r0))
+    rdl, ul = [0.0] * sys.n_road, [0.0] * sys.n_force
+    for _ in range(100):
+        ql = q.tolist()
+        F = _clip(sys.tyres(ql, zeros, rl, rdl, pv), unilateral)
+        f = np.array(sys.forcing(ql, zeros, rl, rdl, ul, F, pv), dtype=float)
+        step = np.linalg.solve(K, f)
+        q = q + step
+        if np.all(np.abs(step) <= 1e-14 * (1 + np.abs(q))):
+            return q
+    raise ConvergenceError("the static equilibrium on the initial road did not converge; "
+                           "is the road height at t = 0 too large for the tyres?")
+
+
+def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0=None,
+                       forces=None, absolute=False, unilateral=True, method="RK45",
+                       rtol=1e-6, atol=1e-9, max_step=None, road_eval="auto",
+                       check_dt=True):
+    """Integrate the nonlinear model over a road profile with ``scipy.integrate.solve_ivp``.
+
+    Parameters
+    ----------
+    model, params, road, speed, duration, dt, x0, forces, absolute, check_dt
+        As for :func:`~motovert.simulate.simulate_linear`.  With ``x0=None`` the
+        simulation starts from the (nonlinear) static equilibrium on the road heights
+        just before t = 0.
+    unilateral : bool, optional
+        Tyres cannot pull (default True): the wheel lifts off where the total tyre force
+        would go below zero.  False keeps the tyres bilateral (linear springs).
+    method : {"RK45", "DOP853", "LSODA", "Radau", "BDF"}, optional
+        ``solve_ivp`` method (default "RK45").
+    rtol, atol : float, optional
+        Relative and absolute tolerances of ``solve_ivp`` (defaults 1e-6 and 1e-9 [m,
+        rad, m/s]: relative errors of the outputs of order 1e-6).
+    max_step : float, optional
+        Largest integration step [s] (default dt, so no road feature is stepped over).
+    road_eval : {"auto", "exact", "table"}, optional
+        How the integrator evaluates the road between the output times: "exact"
+        evaluates the profile at every call; "table" interpolates its exact heights and
+        velocities at the output times by cubic Hermite polynomials (fast; error below
+        ``(omega dt)^4 / 384`` of a road component of angular frequency omega at the
+        wheel, 6e-7 for a 0.5 m bump at 10 m/s and dt = 1 ms).  "auto" (default): "table"
+        for a :class:`~motovert.simulate.RandomRoad` (a sum of many cosines), "exact"
+        for every other profile.
+    Returns
+    -------
+    SimulationResult
+        With ``nonlinear=True`` and the lift-off intervals of each tyre.
+
+    Raises
+    ------
+    InputError
+        For bad inputs (see :func:`~motovert.simulate.simulate_linear`).
+    ConvergenceError
+        If ``solve_ivp`` fails.
+
+    Examples
+    --------
+    >>> from motovert.profiles import CosineBump
+    >>> res = simulate_nonlinear("motorcycle", road=CosineBump(0.08, 0.3), speed=20.0,
+    ...                          duration=0.5, dt=1e-3)
+    >>> [item["tire"] for item in res.lift_off][:1]
+    ['front']
+    """
+    check_choice(method, "solve_ivp method", METHODS)
+    check_choice(road_eval, "road evaluation", ROAD_EVALS)
+    rtol = check_positive(rtol, "rtol", "-", label="relative tolerance", error=InputError)
+    atol = check_positive(atol, "atol", "m", label="absolute tolerance", error=InputError)
+    s = prepare(model, params, road, speed, duration, dt, x0, forces, check_dt)
+    max_step = s.dt if max_step is None else check_positive(
+        max_step, "max_step", "s", label="largest integration step", error=InputError)
+    model, num = s.model, s.numeric
+    sys = nonlinear_system(model)
+    n = sys.n
+    pv = [float(s.values[name]) for name in sys.parameters]
+    M0 = np.asarray(sys.mass([0.0] * n, pv), dtype=float)
+    Minv0 = np.linalg.inv(M0)
+    funcs = s.force_funcs
+
+    if all(f is None for f in funcs):
+        zero = [0.0] * len(funcs)
+
+        def forces_at(t):
+            return zero
+    else:
+        def forces_at(t):
+            return [0.0 if f is None else float(f(t)) for f in funcs]
+
+    # -- initial state at t = 0-
+    r_before = s.road.before(0.0)
+    if s.x0 is None:
+        q0 = _equilibrium(sys, pv, r_before, unilateral, num.K)
+        qd0 = np.zeros(n)
+    else:
+        q0, qd0 = s.x0
+    y = np.concatenate([q0, qd0]).astype(float)
+
+    t = s.t
+    t_end = float(t[-1])
+    jumps = {}
+    for tj, i, dr in s.road.jumps(t_end):
+        if tj < t_end:
+            jumps.setdefault(tj, np.zeros(s.road.offsets.size))[i] += dr
+    if 0.0 in jumps:  # a jump at t = 0 acts on the initial state
+        y = _apply_jump(sys, y, jumps.pop(0.0), 0.0, s, pv, forces_at, unilateral)
+    bounds = [0.0, *sorted(jumps), t_end]
+    Y = np.empty((2 * n, t.size))
+    R, RD = s.r.copy(), s.rd.copy()
+    calls = 0
+    eps = 1e-9 * s.dt
+    for k in range(len(bounds) - 1):
+        ta, tb = bounds[k], bounds[k + 1]
+        last = k == len(bounds) - 2
+        sel = np.flatnonzero((t >= ta) & ((t <= tb) if last else (t < tb)))
+        # The road inside the segment, clamped off its ends (jumps sit on the ends).
+        lo, hi = ta + eps, max(ta + eps, tb - eps)
+        outside = sel[(t[sel] < lo) | (t[sel] > hi)]
+        if outside.size:
+            R[:, outside], RD[:, outside] = s.road.sample(np.clip(t[outside], lo, hi))
+        if tb > ta:
+            tabulate = road_eval == "table" or (road_eval == "auto" and isinstance(
+                s.road.profile, RandomRoad))
+            if tabulate and hi > lo:
+                inner = sel[(t[sel] > lo) & (t[sel] < hi)]
+                (r_lo, r_hi), (rd_lo, rd_hi) = (np.moveaxis(a, -1, 0) for a in
+                                                s.road.sample(np.array([lo, hi])))
+                road_at = HermiteTable(np.concatenate([[lo], t[inner], [hi]]),
+                                       np.column_stack([r_lo, R[:, inner], r_hi]),
+                                       np.column_stack([rd_lo, RD[:, inner], rd_hi])).at
+            else:
+                road_at = _exact(s.road)
+            rhs = _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral)
+            t_eval = np.unique(np.concatenate([t[sel], [tb]]))
+            sol = solve_ivp(rhs, (ta, tb), y, method=method, t_eval=t_eval, rtol=rtol,
+                            atol=atol, max_step=max_step)
+            if sol.status < 0:
+                raise ConvergenceError(f"solve_ivp ({method}) failed at t = {sol.t[-1]:.6g} s: "
+                                       f"{sol.message}")
+            calls += sol.nfev
+            keep = np.isin(sol.t, t[sel])
+            Y[:, sel] = sol.y[:, keep]
+            y = sol.y[:, -1].copy()
+        else:
+            Y[:, sel] = y[:, None]
+        if not last:
+            y = _apply_jump(sys, y, jumps[tb], tb, s, pv, forces_at, unilateral)
+
+    # -- outputs on the grid
+    q, qd = Y[:n], Y[n:]
+    cols = [*q, *qd, *R, *RD, *s.u]
+    pcols = [np.full(t.size, v) for v in pv]
+    if sys.tyres_array is not None:
+        loads = sys.tyres_array(*q, *qd, *R, *RD, *pcols)[..., 0].T
+    else:
+        loads = np.zeros((0, t.size))
+    used = np.maximum(loads, 0.0) if unilateral else loads
+    f = sys.forcing_array(*cols, *used, *pcols)[..., 0]
+    if sys.constant_mass:
+        qdd = Minv0 @ f.T
+    else:
+        qdd = np.linalg.solve(sys.mass_array(*q, *pcols), f[..., None])[..., 0].T
+    y_out = sys.outputs_array(*q, *qd, *qdd, *R, *RD, *s.u, *used, *pcols)[..., 0].T
+    y_rest = _rest_outputs(sys, pv, unilateral)
+    outputs = {name: y_out[i] - y_rest[i] for i, name in enumerate(model.output_names)}
+
+    lift = []
+    for (edge, label, _), load in zip(tyre_edges(model), loads, strict=True):
+        lift += lift_off_intervals(t, load, label, edge.name)
+    lift.sort(key=lambda item: item["start"])
+    static = static_offsets(model, s.values, num)
+    if absolute:
+        outputs = {k: v + static[k] for k, v in outputs.items()}
+    return _result(s, outputs, static, lift, q, qd, nonlinear=True, absolute=absolute,
+                   info={"method": f"scipy.integrate.solve_ivp ({method})", "nfev": calls,
+                         "unilateral": unilateral, "dt_limit": s.dt_limit})
+
+
+def _exact(signals):
+    """Road look-up by evaluating the profile itself (exact, slower)."""
+
+    def at(t):
+        r, rd = signals.at(t)
+        return r.tolist(), rd.tolist()
+
+    return at
+
+
+def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral):
+    """The first-order right-hand side y' = [q', M(q)^-1 f*(q, q', r, r', u, F)]."""
+    n = sys.n
+    constant = sys.constant_mass
+    tyres, forcing, mass = sys.tyres, sys.forcing, sys.mass
+
+    def rhs(t, yv):
+        te = lo if t < lo else (hi if t > hi else t)
+        rl, rdl = road_at(te)
+        yl = yv.tolist()
+        ql, qdl = yl[:n], yl[n:]
+        loads = tyres(ql, qdl, rl, rdl, pv)
+        if unilateral:
+            loads = [f if f > 0.0 else 0.0 for f in loads]
+        f = forcing(ql, qdl, rl, rdl, forces_at(t), loads, pv)
+        if constant:
+            acc = Minv0 @ f
+        else:
+            acc = np.linalg.solve(np.asarray(mass(ql, pv), dtype=float), f)
+        out = np.empty(2 * n)
+        out[:n] = yv[n:]
+        out[n:] = acc
+        return out
+
+    return rhs
+
+
+def _rest_outputs(sys, pv, unilateral):
+    """The outputs at rest in the static equilibrium (q = 0, no input)."""
+    n, nr, nf = sys.n, sys.n_road, sys.n_force
+    zq, zr = [0.0] * n, [0.0] * nr
+    loads = _clip(sys.tyres(zq, zq, zr, zr, pv), unilateral)
+    args = [*zq, *zq, *zq, *zr, *zr, *([0.0] * nf), *loads, *pv]
+    return sys.outputs_array(*args)[..., 0].ravel()
+
+
+def _apply_jump(sys, y, dr, t, s, pv, forces_at, unilateral):
+    """Cross a road jump dr [m] at time t: the dampers on the road give impulses."""
+    n = sys.n
+    rv = s.road.before(t) if t > 0 else s.road.before(0.0)
+    rd = np.zeros(sys.n_road)
+    loads = _clip(sys.tyres(y[:n].tolist(), y[n:].tolist(), list(rv), list(rd), pv), unilateral)
+    args = [*y, *rv, *rd, *forces_at(t), *loads, *pv]
+    shapes = ((n, sys.n_road), (n, len(loads)), (len(loads), sys.n_road))
+    direct, per_tyre, damping = (np.zeros(shape) if m is None else
+                                 np.asarray(m(*args), dtype=float).reshape(shape)
+                                 for m, shape in zip(sys.jump_maps, shapes, strict=True))
+    impulse = direct @ dr
+    if len(loads):
+        tyre = damping @ dr
+        if unilateral:
+            tyre = np.maximum(tyre, 0.0)
+        impulse = impulse + per_tyre @ tyre
+    if not np.any(impulse):
+        return y
+    M = np.asarray(sys.mass(y[:n].tolist(), pv), dtype=float)
+    out = y.copy()
+    out[n:] += np.linalg.solve(M, impulse)
+    if not all(math.isfinite(v) for v in out):
+        raise ConvergenceError(f"the road jump at t = {t:g} s gave a non-finite state")
+    return out

@@ -1,0 +1,330 @@
+"""Road inputs of a time simulation: the ISO 8608 random profile and what each wheel sees.
+
+:class:`RandomRoad` is an ISO 8608 random road as a :class:`~motovert.profiles.Profile`:
+the harmonic superposition of :func:`motovert.road.harmonic_profile`, with its exact
+slope, so a simulation can evaluate it (and the road velocity V dr/dx) at any time.
+
+:class:`RoadSignals` turns a profile into the road inputs of a model: the front wheel
+is at x = 0 at t = 0 and moves forward at the speed V; a second road input (the rear
+wheel) trails by the wheelbase p, so it meets every point of the road p / V later.
+It also finds the road's jumps (a sharp step, a sine that starts with a nonzero
+phase, a sweep that ends off zero), which the nonlinear integrator steps across
+exactly.
+
+Symbols: x distance [m], r road height [m], V speed [m/s], p wheelbase [m], t time [s],
+Gd(n0) ISO 8608 roughness [m^3], n spatial frequency [cycles/m].
+"""
+
+import math
+import secrets
+from bisect import bisect_right
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from motovert import road as iso
+from motovert._validate import check_positive
+from motovert.errors import InputError
+from motovert.profiles import PROFILE_KINDS, Profile, profile_from_spec
+
+__all__ = ["RandomRoad", "RoadSignals", "HermiteTable", "road_from_spec", "ROAD_KINDS"]
+
+#: Road kinds :func:`road_from_spec` knows: those of :func:`motovert.profiles.profile_from_spec`
+#: and ``"iso"`` (an ISO 8608 random road, :class:`RandomRoad`).
+ROAD_KINDS = (*PROFILE_KINDS, "iso")
+
+# Cosines evaluated at once by the harmonic sum (rows x waves): 2**21 doubles = 16 MiB.
+_CHUNK = 2**21
+
+
+@dataclass(frozen=True, init=False, repr=False, eq=False)
+class RandomRoad(Profile):
+    """An ISO 8608 random road by harmonic superposition, with its exact slope.
+
+    ``r(x) = sum_i A_i cos(2 pi n_i x + phi_i)`` with the spatial frequencies n_i and
+    amplitudes ``A_i = sqrt(2 Gd(n_i) dn_i)`` of :func:`motovert.road.harmonic_components`
+    and phases phi_i uniform on [0, 2 pi) from ``numpy.random.default_rng(seed)``: the
+    same road as :func:`motovert.road.harmonic_profile` with the same arguments.
+
+    Parameters
+    ----------
+    road_class : str or float, optional
+        ISO 8608 class "A".."H" (default "C") or a value of Gd(n0) [m^3].
+    seed : int, optional
+        Seed of the phases.  ``None`` draws one at random and stores it, so
+        :meth:`to_dict` always rebuilds the same road.
+    band : (float, float), optional
+        Spatial frequency band (n1, n2) [cycles/m] (default 0.01 to 10).
+    n_waves : int, optional
+        Number of cosines (default 1000, log-spaced).
+    bound : {"mean", "lower", "upper"}, optional
+        Which Gd(n0) of the class (default its geometric mean; see
+        :func:`motovert.road.gd_n0`).
+
+    Notes
+    -----
+    The road is continuous with a continuous slope everywhere, is not zero at x = 0,
+    and never ends (``x_end`` is inf).  Its ensemble variance is
+    :func:`motovert.road.band_variance` of the band.
+
+    Examples
+    --------
+    >>> road = RandomRoad("C", seed=1, n_waves=200)
+    >>> x = np.linspace(0.0, 50.0, 11)
+    >>> from motovert.road import harmonic_profile
+    >>> bool(np.allclose(road.height(x), harmonic_profile(x, "C", seed=1, n_waves=200)))
+    True
+    """
+
+    kind: ClassVar[str] = "iso"
+    road_class: object
+    seed: int
+    band: tuple
+    n_waves: int
+    bound: str
+
+    def __init__(self, road_class="C", seed=0, band=(0.01, 10.0), n_waves=1000, bound="mean"):
+        gd = iso.gd_n0(road_class, bound)
+        n, amplitude = iso.harmonic_components(gd, band, n_waves)
+        if seed is None:
+            seed = secrets.randbits(32)
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise InputError(f"random road seed must be an integer >= 0, got {seed!r}")
+        phase = np.random.default_rng(int(seed)).uniform(0.0, 2 * np.pi, n.size)
+        label = road_class.strip().upper() if isinstance(road_class, str) else float(road_class)
+        values = {"road_class": label, "seed": int(seed),
+                  "band": (float(band[0]), float(band[1])), "n_waves": int(n_waves),
+                  "bound": bound, "gd_n0": float(gd), "_k": 2 * np.pi * n,
+                  "_amplitude": amplitude, "_phase": phase}
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    @property
+    def x_end(self):
+        return math.inf
+
+    @property
+    def spatial_frequencies(self):
+        """The n_i of the cosines [cycles/m]."""
+        return self._k / (2 * np.pi)
+
+    def to_dict(self):
+        return {"kind": self.kind, "road_class": self.road_class, "seed": self.seed,
+                "band": list(self.band), "n_waves": self.n_waves, "bound": self.bound}
+
+    def height_and_slope(self, x):
+        """Height r [m] and slope dr/dx [-] at the distances x [m], from one set of angles.
+
+        Rows (the last axis) of evenly spaced distances take a fast path: the cosines of
+        a block are rotations of the block's first ones, ``exp(i k (x_0 + j dx))`` =
+        ``exp(i k x_0) exp(i k j dx)``, which costs a complex product instead of a cosine
+        and a sine per wave and point.
+        """
+        arr = np.asarray(x, dtype=float)
+        rows = arr.reshape(-1, arr.shape[-1]) if arr.ndim else arr.reshape(1, 1)
+        h, s = np.empty_like(rows), np.empty_like(rows)
+        for i, row in enumerate(rows):
+            h[i], s[i] = self._row(row)
+        return h.reshape(arr.shape), s.reshape(arr.shape)
+
+    def _row(self, x):
+        k, amp, phase = self._k, self._amplitude, self._phase
+        ka = k * amp
+        h, s = np.empty_like(x), np.empty_like(x)
+        block = max(1, min(512, _CHUNK // k.size))
+        steps = np.diff(x)
+        dx = float(steps.mean()) if steps.size else 0.0
+        even = steps.size >= 8 and dx != 0.0 and bool(
+            np.all(np.abs(steps - dx) <= 1e-9 * abs(dx)))
+        if even:
+            rotation = np.exp(1j * np.outer(np.arange(block) * dx, k))
+            for start in range(0, x.size, block):
+                m = min(block, x.size - start)
+                z = rotation[:m] * np.exp(1j * (k * x[start] + phase))
+                h[start:start + m] = z.real @ amp
+                s[start:start + m] = -(z.imag @ ka)
+            return h, s
+        rows = max(1, _CHUNK // k.size)
+        for start in range(0, x.size, rows):
+            angle = np.outer(x[start:start + rows], k) + phase
+            h[start:start + rows] = np.cos(angle) @ amp
+            s[start:start + rows] = -(np.sin(angle) @ ka)
+        return h, s
+
+    def _height(self, x):
+        return self.height_and_slope(x)[0]
+
+    def _slope(self, x):
+        return self.height_and_slope(x)[1]
+
+    def __repr__(self):
+        return (f"RandomRoad(road_class={self.road_class!r}, seed={self.seed}, "
+                f"band={self.band}, n_waves={self.n_waves}, bound={self.bound!r})")
+
+
+def road_from_spec(kind, **kwargs):
+    """A road profile from its kind and keywords: :func:`~motovert.profiles.profile_from_spec`
+    plus ``"iso"`` (keywords of :class:`RandomRoad`).
+
+    Examples
+    --------
+    >>> road_from_spec("iso", road_class="B", seed=3).to_dict()["road_class"]
+    'B'
+    >>> road_from_spec("bump", height=0.05, length=0.5)
+    CosineBump(height=0.05, length=0.5, x0=0.0)
+    """
+    if kind == "iso":
+        allowed = ("road_class", "seed", "band", "n_waves", "bound")
+        unknown = [k for k in kwargs if k not in allowed]
+        if unknown:
+            raise InputError(f"road profile 'iso' has no keyword {unknown[0]!r}; it takes: "
+                             f"{', '.join(allowed)}")
+        return RandomRoad(**kwargs)
+    return profile_from_spec(kind, **kwargs)
+
+
+def _left(x):
+    """The distance just before x (profiles are right-continuous)."""
+    return np.nextafter(x, -np.inf)
+
+
+class RoadSignals:
+    """The road inputs of a model riding over a profile at constant speed.
+
+    Parameters
+    ----------
+    profile : Profile
+        The road.
+    speed : float
+        Forward speed V > 0 [m/s].
+    names : list of str
+        The model's road inputs: one (a single wheel, at x = V t) or two (front at
+        x = V t, rear at x = V t - p).
+    wheelbase : float or None
+        Wheelbase p [m]; needed for two road inputs.
+
+    Attributes
+    ----------
+    offsets : numpy.ndarray
+        Distance of each road input behind the front wheel [m]: [0] or [0, p].
+    """
+
+    def __init__(self, profile, speed, names, wheelbase=None):
+        if not isinstance(profile, Profile):
+            raise InputError(f"road must be a road profile (motovert.profiles or RandomRoad), "
+                             f"got {profile!r}")
+        self.profile = profile
+        self.speed = check_positive(speed, "V", "m/s", label="forward speed", error=InputError)
+        self.names = list(names)
+        if len(self.names) == 1:
+            self.offsets = np.array([0.0])
+        elif len(self.names) == 2:
+            if wheelbase is None:
+                raise InputError("a model with two road inputs needs its wheelbase")
+            p = check_positive(wheelbase, "p", "m", label="wheelbase", error=InputError)
+            self.offsets = np.array([0.0, p])
+        else:
+            raise InputError(f"a road profile drives a model with one or two road inputs "
+                             f"(front, rear); this one has {len(self.names)}: "
+                             f"{', '.join(self.names) or 'none'}")
+        both = getattr(profile, "height_and_slope", None)
+        V = self.speed
+        if both is None:
+            self._both = lambda x: (profile._height(x), V * profile._slope(x))
+        else:
+            def _both(x):
+                h, slope = both(x)
+                return h, V * slope
+
+            self._both = _both
+
+    def positions(self, t):
+        """Distance along the road of each wheel at the times t: shape (n_road, len(t)) [m]."""
+        return self.speed * np.asarray(t, dtype=float)[None, :] - self.offsets[:, None]
+
+    def sample(self, t):
+        """Road heights [m] and road velocities V dr/dx [m/s] at the times t [s].
+
+        Returns two arrays of shape (n_road, len(t)).
+        """
+        return self._both(self.positions(np.atleast_1d(t)))
+
+    def at(self, t):
+        """Heights [m] and velocities [m/s] of every road input at one time t [s]."""
+        return self._both(self.speed * t - self.offsets)
+
+    def before(self, t):
+        """Road heights [m] just before the time t [s] (the left limits)."""
+        return self.profile._height(_left(self.speed * t - self.offsets))
+
+    def jumps(self, t_end):
+        """The road's discontinuities met in 0 <= t <= t_end.
+
+        Returns a sorted list of ``(t, index, dr)``: the time [s], the road input's index
+        and the jump r(t+) - r(t-) [m].
+        """
+        candidates = set()
+        for attr in ("x0",):
+            value = getattr(self.profile, attr, None)
+            if value is not None and math.isfinite(value):
+                candidates.add(float(value))
+        if math.isfinite(self.profile.x_end):
+            candidates.add(float(self.profile.x_end))
+        out = []
+        for x in sorted(candidates):
+            dr = float(self.profile._height(np.array(x)) - self.profile._height(_left(
+                np.array(x))))
+            if dr == 0.0:
+                continue
+            for i, offset in enumerate(self.offsets):
+                t = (x + offset) / self.speed
+                if 0.0 <= t <= t_end:
+                    out.append((t, i, dr))
+        return sorted(out)
+
+
+class HermiteTable:
+    """Road inputs between known samples by cubic Hermite interpolation, for fast look-ups.
+
+    Given the heights r_k [m] and exact velocities r'_k [m/s] of every road input at the
+    increasing times t_k [s], :meth:`at` returns the cubic Hermite interpolant and its
+    derivative at any t in [t_0, t_end] (clamped outside).  The pair is consistent (the
+    velocity is the derivative of the height), exact at the nodes, and in between its
+    error on a harmonic component of angular frequency omega is below
+    ``(omega h)^4 / 384`` of its amplitude for the node spacing h.  Pure Python floats:
+    about a microsecond per input and call, against tens for a numpy profile evaluation.
+    """
+
+    def __init__(self, t, r, rd):
+        t = np.asarray(t, dtype=float)
+        r = np.atleast_2d(np.asarray(r, dtype=float))
+        rd = np.atleast_2d(np.asarray(rd, dtype=float))
+        h = np.diff(t)
+        if t.ndim != 1 or t.size < 2 or np.any(h <= 0):
+            raise InputError("a road table needs at least 2 strictly increasing times [s]")
+        y0, y1, m0, m1 = r[:, :-1], r[:, 1:], rd[:, :-1] * h, rd[:, 1:] * h
+        coef = np.stack([y0, m0, 3 * (y1 - y0) - 2 * m0 - m1, 2 * (y0 - y1) + m0 + m1], axis=-1)
+        self._t = t.tolist()
+        self._inv = (1.0 / h).tolist()
+        self._coef = np.moveaxis(coef, 0, 1).tolist()   # [interval][input] -> (c0, c1, c2, c3)
+        self._last = len(self._inv) - 1
+
+    def at(self, t):
+        """Heights [m] and velocities [m/s] of every road input at the time t [s] (lists)."""
+        i = bisect_right(self._t, t) - 1
+        if i < 0:
+            i = 0
+        elif i > self._last:
+            i = self._last
+        inv = self._inv[i]
+        s = (t - self._t[i]) * inv
+        if s < 0.0:
+            s = 0.0
+        elif s > 1.0:
+            s = 1.0
+        r, rd = [], []
+        for c0, c1, c2, c3 in self._coef[i]:
+            r.append(((c3 * s + c2) * s + c1) * s + c0)
+            rd.append(((3.0 * c3 * s + 2.0 * c2) * s + c1) * inv)
+        return r, rd
