@@ -15,10 +15,13 @@ def escape(text):
 def table(header, rows, caption=""):
     """An HTML table; cells are escaped, floats printed with 4 significant digits."""
     def cell(value):
-        return f"{value:.4g}" if isinstance(value, float) else escape(value)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return f"<td>{escape(value)}</td>"
+        text = f"{value:.4g}" if isinstance(value, float) else str(value)
+        return f"<td class='num'>{text}</td>"
 
     head = "".join(f"<th>{escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>"
+    body = "".join("<tr>" + "".join(cell(v) for v in row) + "</tr>"
                    for row in rows)
     cap = f"<caption>{escape(caption)}</caption>" if caption else ""
     return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
@@ -46,10 +49,10 @@ body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; 
        color: #222; line-height: 1.45; }
 h1 { border-bottom: 2px solid #333; } h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
 table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
-th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
-th { background: #eee; } td:first-child, th:first-child { text-align: left; }
+th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }
+th { background: #eee; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
 caption { caption-side: top; font-weight: bold; padding: 0.3em; text-align: left; }
-pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
+pre { background: #f6f6f6; padding: 0.8em; white-space: pre-wrap; font-size: 0.85em; }
 figure { margin: 1em 0; } img { max-width: 100%; } figcaption { font-size: 0.9em; color: #555; }
 nav li { display: inline; margin-right: 1em; } .note { color: #555; font-size: 0.92em; }
 """

@@ -123,6 +123,33 @@ def ride(ctx):
     return html, {"sweep": sweep.to_dict(), "detail": detail.to_dict()}
 
 
+def bump(ctx):
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    road = CosineBump(ctx.bump_height, ctx.bump_length, x0=1.0)
+    wheelbase = ctx.model.wheelbase_value(ctx.params) or 0.0
+    duration = (1.0 + ctx.bump_length + wheelbase) / ctx.speed + 1.5
+    runs = {kind: simulate(ctx.model, ctx.params, road=road, speed=ctx.speed,
+                           duration=duration, dt=1e-3, nonlinear=kind == "nonlinear")
+            for kind in ("linear", "nonlinear")}
+    html = (f"<p>Cosine bump h = {ctx.bump_height * 1e3:g} mm, L = {ctx.bump_length:g} m, "
+            f"starting 1 m ahead of the front wheel, at V = {ctx.speed:g} m/s; deviations "
+            "from the static equilibrium.</p>")
+    for kind, result in runs.items():
+        html += figure(result.plot(), f"{kind} bump response (as the paper's Figures 4-6)")
+    names = [n for n in ("susp_force_front", "susp_force_rear", "theta", "z_front", "z_rear",
+                         "susp_force", "tire_force", "z_s") if n in runs["linear"].outputs]
+    rows = [(n, runs["linear"].units[n], runs["linear"].max(n), runs["linear"].min(n),
+             runs["nonlinear"].max(n), runs["nonlinear"].min(n)) for n in names]
+    html += table(["output", "unit", "linear max", "linear min", "nonlinear max",
+                   "nonlinear min"], rows, caption="bump response peaks")
+    lift = runs["nonlinear"].lift_off
+    html += f"<p>Tyre lift-off (nonlinear, unilateral contact): {len(lift)} interval(s)"
+    html += "".join(f"; {e['tire']} {e['start']:.3f}-{e['end']:.3f} s" for e in lift) + ".</p>"
+    return html, {k: r.to_dict() for k, r in runs.items()}
+
+
 #: (anchor, heading, builder) in report order.
 SECTIONS = [
     ("parameters", "Parameters", parameters),
@@ -131,4 +158,5 @@ SECTIONS = [
     ("modes", "Modal analysis", modes),
     ("bode", "Frequency response", bode),
     ("ride", "Ride on ISO 8608 roads", ride),
+    ("bump", "Bump response", bump),
 ]
