@@ -7,7 +7,8 @@ import numpy as np
 
 from motovert.errors import InputError, ParameterError
 
-__all__ = ["check_real", "check_positive", "check_nonnegative", "check_choice"]
+__all__ = ["check_real", "check_positive", "check_nonnegative", "check_choice",
+           "check_uniform_time"]
 
 
 def _describe(name, label):
@@ -61,3 +62,24 @@ def check_choice(value, name, choices, *, error=InputError):
         valid = ", ".join(repr(c) for c in choices)
         raise error(f"unknown {name} {value!r}; valid: {valid}")
     return value
+
+
+def check_uniform_time(t):
+    """Return (t, dt) for a 1-D, increasing, uniformly spaced time grid [s]."""
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise InputError(
+            f"time grid t must be 1-D with at least 2 samples [s], got shape {t.shape}"
+        )
+    if not np.all(np.isfinite(t)):
+        raise InputError("time grid t must be finite [s]")
+    steps = np.diff(t)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if dt <= 0 or np.any(steps <= 0):
+        raise InputError("time grid t must be strictly increasing [s]")
+    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
+        raise InputError(
+            "time grid t must be uniformly spaced [s]; steps range from "
+            f"{steps.min():.6g} to {steps.max():.6g}"
+        )
+    return t, float(dt)

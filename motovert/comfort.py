@@ -48,7 +48,7 @@ import control
 import numpy as np
 from scipy import signal
 
-from motovert._validate import check_nonnegative
+from motovert._validate import check_nonnegative, check_uniform_time
 from motovert.errors import InputError
 
 _Q_BAND = 1.0 / math.sqrt(2.0)  # Q1 = Q2 of the band-limiting Butterworth filters
@@ -146,26 +146,6 @@ def _frequencies(freq_hz):
     if np.any(f < 0):
         raise InputError(f"frequency f must be >= 0 [Hz], got min {float(f.min())}")
     return f
-
-
-def _uniform_time(t):
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise InputError(
-            f"time grid t must be 1-D with at least 2 samples [s], got shape {t.shape}"
-        )
-    if not np.all(np.isfinite(t)):
-        raise InputError("time grid t must be finite [s]")
-    steps = np.diff(t)
-    dt = (t[-1] - t[0]) / (t.size - 1)
-    if dt <= 0 or np.any(steps <= 0):
-        raise InputError("time grid t must be strictly increasing [s]")
-    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
-        raise InputError(
-            "time grid t must be uniformly spaced [s]; steps range from "
-            f"{steps.min():.6g} to {steps.max():.6g}"
-        )
-    return t, float(dt)
 
 
 def _signal(values, size, name, unit):
@@ -332,7 +312,7 @@ def weighted_time_history(t, acc, weighting="Wk"):
     >>> weighted_time_history(t, np.zeros_like(t)).shape
     (1000,)
     """
-    t, dt = _uniform_time(t)
+    t, dt = check_uniform_time(t)
     a = _signal(acc, t.size, "acceleration a", "m/s^2")
     if weighting is None:
         return a.copy()
@@ -376,7 +356,7 @@ def weighted_rms_time(t, acc, weighting="Wk", settle_time=0.0):
     >>> round(weighted_rms_time(t, a, settle_time=5.0) * math.sqrt(2), 3)
     0.967
     """
-    t, _ = _uniform_time(t)
+    t, _ = check_uniform_time(t)
     settle = check_nonnegative(settle_time, "settle_time", "s", label="settling time",
                                error=InputError)
     keep = t >= t[0] + settle

@@ -51,7 +51,7 @@ from types import MappingProxyType
 import numpy as np
 from scipy import signal, special
 
-from motovert._validate import check_choice, check_positive, check_real
+from motovert._validate import check_choice, check_positive, check_real, check_uniform_time
 from motovert.errors import InputError
 
 #: ISO 8608 reference spatial frequency n0 [cycles/m].
@@ -179,27 +179,6 @@ def _positions(x, what="positions x", unit="m"):
     if not np.all(np.isfinite(arr)):
         raise InputError(f"{what} must be finite [{unit}]")
     return arr
-
-
-def _uniform_time(t):
-    """Return (t, dt) for a 1-D, increasing, uniformly spaced time grid [s]."""
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise InputError(
-            f"time grid t must be 1-D with at least 2 samples [s], got shape {t.shape}"
-        )
-    if not np.all(np.isfinite(t)):
-        raise InputError("time grid t must be finite [s]")
-    steps = np.diff(t)
-    dt = (t[-1] - t[0]) / (t.size - 1)
-    if dt <= 0 or np.any(steps <= 0):
-        raise InputError("time grid t must be strictly increasing [s]")
-    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
-        raise InputError(
-            "time grid t must be uniformly spaced [s]; steps range from "
-            f"{steps.min():.6g} to {steps.max():.6g}"
-        )
-    return t, float(dt)
 
 
 def _n_waves(n_waves):
@@ -766,7 +745,7 @@ def shaping_filter_profile(t, speed, gd_n0, cutoff_n=0.01, seed=None, n0=N0):
     >>> z.shape
     (1000,)
     """
-    t, dt = _uniform_time(t)
+    t, dt = check_uniform_time(t)
     a, b = shaping_filter_coefficients(speed, gd_n0, cutoff_n, n0)
     return _filter_samples(t.size, dt, a, b, np.random.default_rng(seed))
 
@@ -835,7 +814,7 @@ def front_rear_profiles(t, speed, wheelbase, gd_n0, *, method="harmonic", seed=N
         x = v * t
         return _harmonic_sum(x, n, amplitude, phase), _harmonic_sum(x - length, n, amplitude,
                                                                     phase)
-    t, dt = _uniform_time(t)
+    t, dt = check_uniform_time(t)
     a, b = shaping_filter_coefficients(v, gd_n0, cutoff_n, n0)
     steps = delay / dt
     m = round(steps)
