@@ -4,11 +4,19 @@ Every function takes a result object and an optional Axes and returns what it dr
 (a Figure or Axes); nothing here computes physics.
 """
 
+from motovert.plotting.active import (
+    bump_plot,
+    comparison_plot,
+    pole_plot,
+    rms_plot,
+    transmissibility_plot,
+)
 from motovert.plotting.frequency import bode_plot
 from motovert.plotting.graph import circular_layout, graph_plot
 from motovert.plotting.modal import mode_shape_plot
 from motovert.plotting.ride import psd_plot, sweep_plot
 from motovert.plotting.simulate import simulation_plot
 
-__all__ = ["bode_plot", "circular_layout", "graph_plot", "mode_shape_plot", "psd_plot",
+__all__ = ["bump_plot", "comparison_plot", "pole_plot", "rms_plot", "transmissibility_plot",
+           "bode_plot", "circular_layout", "graph_plot", "mode_shape_plot", "psd_plot",
            "simulation_plot", "sweep_plot"]
