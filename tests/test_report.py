@@ -50,6 +50,16 @@ def test_report_ride_equals_ride_response(bike_report):
     assert data["sections"]["ride"]["detail"]["rms"] == pytest.approx(direct.rms, rel=1e-12)
 
 
+def test_report_active_equals_compare(bike_report):
+    from motovert.active import compare
+
+    _, data = bike_report
+    direct = compare("motorcycle", "sport", "lqr", road_class="C", speed=20.0).to_dict()
+    assert data["sections"]["active"]["active"]["rms"] == pytest.approx(direct["active"]["rms"],
+                                                                        rel=1e-9)
+    assert data["sections"]["active"]["stable"] is True
+
+
 def test_report_parameters_are_the_set(bike_report):
     from motovert.models import get_model
 

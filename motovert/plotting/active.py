@@ -80,6 +80,14 @@ def pole_plot(result, ax=None):
     return ax
 
 
+def _available(result, output):
+    """``output`` if the comparison has it, else the first output it does have."""
+    tr = result.passive_tr
+    if tr is None or output in tr.output_labels:
+        return output
+    return tr.output_labels[0]
+
+
 def comparison_plot(result, output="acc_s", fig=None):
     """Four panels: transmissibility, RMS ratios, bump response, closed-loop poles.
 
@@ -87,7 +95,8 @@ def comparison_plot(result, output="acc_s", fig=None):
     ----------
     result : ComparisonResult
     output : str
-        Output shown in the transmissibility and bump panels.
+        Output shown in the transmissibility and bump panels (if the comparison lacks
+    it, e.g. the half car's accelerations, its first output).
     fig : matplotlib.figure.Figure, optional
 
     Returns
@@ -99,6 +108,7 @@ def comparison_plot(result, output="acc_s", fig=None):
     if fig is None:
         fig = plt.figure(figsize=(11, 7.5))
     axes = fig.subplots(2, 2)
+    output = _available(result, output)
     transmissibility_plot(result, output, ax=axes[0, 0])
     rms_plot(result, ax=axes[0, 1])
     bump_plot(result, output, ax=axes[1, 0])

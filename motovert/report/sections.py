@@ -150,6 +150,22 @@ def bump(ctx):
     return html, {k: r.to_dict() for k, r in runs.items()}
 
 
+def active(ctx):
+    from motovert.active import compare
+
+    road_class = ctx.road_classes[2] if len(ctx.road_classes) > 2 else ctx.road_classes[0]
+    result = compare(ctx.model, ctx.params, ctx.controller, road_class=road_class,
+                     speed=ctx.speed)
+    html = f"<p>Controller <b>{ctx.controller}</b> on the actuators in parallel with the "
+    html += f"suspensions, against the passive {ctx.model.name}.</p>"
+    if not result.stable:
+        html += "<p><b>The closed loop is unstable: no analysis is shown.</b></p>"
+        return html, result.to_dict()
+    html += pre(result.table())
+    html += figure(result.plot(), "passive (dashed) against active")
+    return html, result.to_dict()
+
+
 #: (anchor, heading, builder) in report order.
 SECTIONS = [
     ("parameters", "Parameters", parameters),
@@ -159,4 +175,5 @@ SECTIONS = [
     ("bode", "Frequency response", bode),
     ("ride", "Ride on ISO 8608 roads", ride),
     ("bump", "Bump response", bump),
+    ("active", "Passive against active suspension", active),
 ]
