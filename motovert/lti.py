@@ -26,7 +26,8 @@ from motovert._validate import check_choice, check_positive
 from motovert.errors import InputError
 
 __all__ = ["state_space", "single_road_state_space", "transfer_function",
-           "symbolic_transfer_function", "realisation"]
+           "symbolic_transfer_function", "realisation", "pade_delay", "pade_order_for",
+           "append_rear_delay", "MAX_PADE_ORDER"]
 
 ROAD_FORMS = ("displacement", "velocity")
 
@@ -166,17 +167,71 @@ def _model(model):
     return model
 
 
+#: Highest Pade order offered: beyond ~40 python-control's coefficients overflow.
+MAX_PADE_ORDER = 40
+
+
+def pade_order_for(tau, omega_max, minimum=6):
+    """The Pade order that keeps the delay accurate up to the fastest pole.
+
+    A Pade approximant of order N follows ``exp(-j omega tau)`` to ``|error| < 1.1e-3``
+    while ``omega tau <= N`` (order 6 at ``omega tau = 6``; the error falls fast with N
+    at a fixed ratio), so ``N = max(minimum, ceil(omega_max tau) + 1)``.
+
+    Parameters
+    ----------
+    tau : float
+        Delay [s].
+    omega_max : float
+        Fastest dynamics to follow [rad/s], e.g. the largest pole magnitude.
+    minimum : int
+
+    Raises
+    ------
+    InputError
+        If more than :data:`MAX_PADE_ORDER` would be needed (a long delay at low speed):
+        use the exact delay of the frequency-domain methods instead.
+    """
+    order = max(int(minimum), int(np.ceil(omega_max * tau)) + 1)
+    if order > MAX_PADE_ORDER:
+        raise InputError(f"the wheelbase delay tau = {tau:.3g} s is too long for a Pade state "
+                         f"space up to {omega_max / (2 * np.pi):.3g} Hz (needs order {order} "
+                         f"> {MAX_PADE_ORDER}); use a higher speed or the exact delay of the "
+                         "spectral (frequency-domain) methods")
+    return order
+
+
 def pade_delay(tau, order):
     """Pade approximation of ``exp(-s tau)`` as ``(A, B, C, D)`` arrays (SISO)."""
     check_positive(order, "pade_order", "-", error=InputError)
-    if int(order) != order:
-        raise InputError(f"pade_order must be a whole number >= 1, got {order}")
+    if int(order) != order or order > MAX_PADE_ORDER:
+        raise InputError(f"pade_order must be a whole number from 1 to {MAX_PADE_ORDER}, "
+                         f"got {order}")
     num, den = control.pade(tau, int(order))
     ss = control.tf2ss(control.tf(num, den))
     return ss.A, ss.B, ss.C, ss.D
 
 
-def single_road_state_space(model, params=None, *, speed, pade_order=6, outputs=None,
+def append_rear_delay(A, B, C, D, tau, order):
+    """Feed the second input column through a Pade delay of the first: one road, two wheels.
+
+    ``(A, B, C, D)`` has the front and rear road as its first two input columns (any
+    further columns are kept); the result has the single road as its first column and
+    the Pade states appended to the state vector.
+    """
+    Ap, Bp, Cp, Dp = pade_delay(tau, order)
+    nx, npd = A.shape[0], Ap.shape[0]
+    bf, br, bu = B[:, [0]], B[:, [1]], B[:, 2:]
+    # rear input = Cp xp + Dp r: the delay block is driven by the single road input.
+    A_all = np.block([[A, br @ Cp], [np.zeros((npd, nx)), Ap]])
+    B_all = np.hstack([np.vstack([bf + br @ Dp, Bp]),
+                       np.vstack([bu, np.zeros((npd, bu.shape[1]))])])
+    C_all = np.hstack([C, D[:, [1]] @ Cp])
+    D_all = np.hstack([D[:, [0]] + D[:, [1]] @ Dp, D[:, 2:]])
+    return A_all, B_all, C_all, D_all
+
+
+def single_road_state_space(model, params=None, *, speed, pade_order=None, outputs=None,
                             road="displacement", forces=True):
     """A named state space for one road seen by both wheels at speed V.
 
@@ -189,9 +244,10 @@ def single_road_state_space(model, params=None, *, speed, pade_order=6, outputs=
     ----------
     speed : float
         Forward speed V [m/s], > 0.
-    pade_order : int
-        Order of the Pade approximation of the delay (default 6: phase error
-        below 1 degree up to omega tau ~ 6).
+    pade_order : int, optional
+        Order of the Pade approximation of the delay; by default the lowest order
+        (at least 6) that follows the delay up to the fastest pole, see
+        :func:`pade_order_for`.
     """
     model = _model(model)
     V = check_positive(speed, "speed V", "m/s", error=InputError)
@@ -200,23 +256,15 @@ def single_road_state_space(model, params=None, *, speed, pade_order=6, outputs=
     numeric = model.numeric(params)
     real = realisation(model, numeric, road=road, outputs=outputs)
     tau = model.wheelbase_value(params) / V
-    Ap, Bp, Cp, Dp = pade_delay(tau, pade_order)
     A, B, C, D = real["A"], real["B"], real["C"], real["D"]
-    nx, npd = A.shape[0], Ap.shape[0]
-    bf, br, bu = B[:, [0]], B[:, [1]], B[:, 2:]
-    df, dr, du = D[:, [0]], D[:, [1]], D[:, 2:]
-    # rear input = Cp xp + Dp r: the delay block is driven by the single road input.
-    A_all = np.block([[A, br @ Cp], [np.zeros((npd, nx)), Ap]])
-    B_road = np.vstack([bf + br @ Dp, Bp])
-    C_all = np.hstack([C, dr @ Cp])
-    D_road = df + dr @ Dp
+    if pade_order is None:
+        pade_order = pade_order_for(tau, np.abs(np.linalg.eigvals(A)).max(initial=0.0))
+    A_all, B_all, C_all, D_all = append_rear_delay(A, B, C, D, tau, pade_order)
+    npd = A_all.shape[0] - A.shape[0]
     road_name = "road" if road == "displacement" else "road_vel"
-    if forces:
-        B_all = np.hstack([B_road, np.vstack([bu, np.zeros((npd, bu.shape[1]))])])
-        D_all = np.hstack([D_road, du])
-        inputs = [road_name] + real["inputs"][2:]
-    else:
-        B_all, D_all, inputs = B_road, D_road, [road_name]
+    inputs = [road_name] + real["inputs"][2:]
+    if not forces:
+        B_all, D_all, inputs = B_all[:, :1], D_all[:, :1], [road_name]
     states = real["states"] + [f"pade_{i}" for i in range(npd)]
     return control.ss(A_all, B_all, C_all, D_all, states=states, inputs=inputs,
                       outputs=real["outputs"], name=f"{model.name}_V{V:g}")

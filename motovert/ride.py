@@ -74,7 +74,7 @@ from motovert._validate import check_choice, check_positive
 from motovert.comfort import comfort_category, weighting_filter, weighting_magnitude
 from motovert.errors import InputError, UnstableSystemError
 from motovert.frequency import _count, _Plant, check_band
-from motovert.lti import pade_delay, realisation
+from motovert.lti import append_rear_delay, pade_order_for, realisation
 
 #: Default band of the spectral integration [Hz] (analytic tails are added outside it).
 DEFAULT_BAND_HZ = (0.05, 500.0)
@@ -449,7 +449,7 @@ def ride_sweep(system_or_model, params=None, *, speeds, road_classes="ABCDEFGH",
 def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, gd_n0=None,
                   bound="mean", waviness=2.0, outputs=None, method="spectral",
                   band_hz=DEFAULT_BAND_HZ, points_per_decade=DEFAULT_POINTS_PER_DECADE,
-                  freq_hz=None, pade_order=DEFAULT_PADE_ORDER, wheelbase=None,
+                  freq_hz=None, pade_order=None, wheelbase=None,
                   static_loads=None, comfort_output="acc_s"):
     """PSD and RMS of every output on an ISO 8608 road at a speed, and the ride metrics.
 
@@ -481,8 +481,10 @@ def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, g
         Log-grid density (default 1000).
     freq_hz : array_like, optional
         A custom increasing integration grid [Hz] instead of ``band_hz``.
-    pade_order : int
-        Order of the Pade delay of the Lyapunov method (default 10).
+    pade_order : int, optional
+        Order of the Pade delay of the Lyapunov method; by default the lowest order
+        (at least 10) that follows the delay up to the fastest pole
+        (:func:`motovert.lti.pade_order_for`).
     wheelbase : float, optional
         Distance between the road inputs [m] of a two-road state space.
     static_loads : mapping, optional
@@ -585,13 +587,10 @@ def _lyapunov(setup, common, pade_order):
     tau = None
     if B.shape[1] == 2:
         tau = float(_taus(plant, np.array([V]))[0])
-        Ap, Bp, Cp, Dp = pade_delay(tau, pade_order)
-        nx, npd = A.shape[0], Ap.shape[0]
-        bf, br = B[:, [0]], B[:, [1]]
-        A = np.block([[A, br @ Cp], [np.zeros((npd, nx)), Ap]])
-        B = np.vstack([bf + br @ Dp, Bp])
-        C = np.hstack([C, D[:, [1]] @ Cp])
-        D = D[:, [0]] + D[:, [1]] @ Dp
+        if pade_order is None:
+            pade_order = pade_order_for(tau, np.abs(np.linalg.eigvals(A)).max(initial=0.0),
+                                        minimum=DEFAULT_PADE_ORDER)
+        A, B, C, D = append_rear_delay(A, B, C, D, tau, pade_order)
     _check_poles(plant, np.linalg.eigvals(A))
     Ai = np.linalg.inv(A)
     Cv = C @ Ai  # velocity-driven output map of the relative outputs

@@ -380,7 +380,8 @@ def test_single_road_keeps_the_force_inputs(bike):
 def test_single_road_bad_inputs_are_named(bike):
     with pytest.raises(InputError, match=re.escape("speed V must be > 0 [m/s], got 0.0")):
         single_road_state_space(bike, "sport", speed=0.0)
-    with pytest.raises(InputError, match="pade_order must be a whole number >= 1, got 2.5"):
+    with pytest.raises(InputError, match="pade_order must be a whole number from 1 to 40, "
+                                         "got 2.5"):
         single_road_state_space(bike, "sport", speed=10.0, pade_order=2.5)
     with pytest.raises(InputError, match="model 'quarter_car' has one road input"):
         single_road_state_space("quarter_car", "sport", speed=10.0)
@@ -483,3 +484,45 @@ def test_symbolic_transfer_function_unknown_names():
         symbolic_transfer_function("quarter_car", output="z_s", input="road_front")
     with pytest.raises(InputError, match="unknown quarter_car output"):
         symbolic_transfer_function("quarter_car", output="z_body", input="road")
+
+
+def test_automatic_pade_order_follows_the_fastest_pole():
+    """pade_order_for: N = max(minimum, ceil(omega_max tau) + 1), capped at 40; and the
+    rule's premise, |Pade_N(j x) - exp(-j x)| < 1.1e-3 for x <= N, checked directly."""
+    from motovert.lti import MAX_PADE_ORDER, pade_order_for
+
+    assert pade_order_for(0.04, 100.0) == 6            # omega tau = 4 -> 5, minimum 6
+    assert pade_order_for(0.3, 100.0) == 31            # omega tau = 30 -> 31
+    assert pade_order_for(0.3, 100.0, minimum=35) == 35
+    with pytest.raises(InputError, match="too long for a Pade state space.*order 51 > 40"):
+        pade_order_for(0.5, 100.0)
+    for order in (6, 10, 20, 40):
+        num, den = control.pade(1.0, order)
+        x = np.linspace(0.0, order, 400)
+        err = np.abs(np.polyval(num, 1j * x) / np.polyval(den, 1j * x) - np.exp(-1j * x))
+        assert err.max() < 1.1e-3, order
+    with pytest.raises(InputError, match="from 1 to 40, got 100"):
+        single_road_state_space("motorcycle", "sport", speed=10.0, pade_order=100)
+    assert MAX_PADE_ORDER == 40
+
+
+def test_automatic_pade_single_road_is_accurate_at_low_speed(bike):
+    """At 4 m/s (tau = 0.35 s) the automatic order follows the exact delayed sum.
+
+    With omega tau <= N up to the fastest pole the delay error is below 1.1e-3 (previous
+    test), so the single-road response differs from the exact sum by at most 1.1e-3 of
+    the rear term, checked with 2e-3 of it from 0.1 Hz up to the fastest pole.
+    """
+    V = 4.0
+    sys = single_road_state_space(bike, "sport", speed=V, outputs=["acc_s", "travel_front"],
+                                  forces=False)
+    per_wheel = state_space(bike, "sport", inputs=["road_front", "road_rear"],
+                            outputs=["acc_s", "travel_front"])
+    w_max = np.abs(per_wheel_poles := state_space(bike, "sport").poles()).max()
+    assert per_wheel_poles.size == 8
+    w = np.logspace(np.log10(2 * np.pi * 0.1), np.log10(w_max), 200)
+    tau = 1.4 / V
+    hw = per_wheel.frequency_response(w).complex  # (out, in, f)
+    exact = hw[:, 0, :] + hw[:, 1, :] * np.exp(-1j * w * tau)
+    got = sys.frequency_response(w).complex[:, 0, :]
+    assert np.all(np.abs(got - exact) <= 2e-3 * np.abs(hw[:, 1, :]) + 1e-12)

@@ -64,7 +64,7 @@ _SUMMARY = ("acc_s", "acc_theta", "travel", "travel_front", "travel_rear", "tire
 
 
 def make_controller(name, model="motorcycle", params=None, *, road_class="C", speed=20.0,
-                    **options):
+                    gd_n0=None, **options):
     """A built-in controller by name: ``(system, design info dict)``.
 
     ``options`` go to the designer: ``gain`` (skyhook, groundhook and their
@@ -84,9 +84,11 @@ def make_controller(name, model="motorcycle", params=None, *, road_class="C", sp
     if name == "lqr":
         design = lqr_design(model, params, **options)
     elif name == "lqg":
-        design = lqg_design(model, params, road_class=road_class, speed=speed, **options)
+        design = lqg_design(model, params, road_class=road_class, speed=speed, gd_n0=gd_n0,
+                            **options)
     else:
-        design = hinf_design(model, params, road_class=road_class, speed=speed, **options)
+        design = hinf_design(model, params, road_class=road_class, speed=speed, gd_n0=gd_n0,
+                             **options)
     return design.controller, design.to_dict()
 
 
@@ -382,7 +384,7 @@ def compare(model="motorcycle", params=None, controller="lqr", *, road_class="C"
     cs = corners(model)
     if isinstance(controller, str):
         system, design = make_controller(controller, model, pset, road_class=road_class,
-                                         speed=speed, **controller_options)
+                                         speed=speed, gd_n0=gd_n0, **controller_options)
         label = controller
     else:
         if controller_options:

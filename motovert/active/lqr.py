@@ -203,7 +203,13 @@ class LQRDesign:
         return float(intensity * np.trace(self.B_w.T @ self.P @ self.B_w))
 
     def passive_cost(self, intensity=1.0):
-        """The same cost of the passive vehicle (u = 0), from a Lyapunov equation."""
+        """The same cost of the passive vehicle (u = 0), from a Lyapunov equation.
+
+        ``inf`` if the passive vehicle is not asymptotically stable (e.g. undamped):
+        its variance then grows without bound.
+        """
+        if np.max(np.linalg.eigvals(self.A).real) >= 0:
+            return float("inf")
         X = sla.solve_continuous_lyapunov(self.A, -intensity * self.B_w @ self.B_w.T)
         return float(np.trace(self.C_z @ X @ self.C_z.T @ self.Q_z))
 
@@ -211,7 +217,8 @@ class LQRDesign:
         return {"kind": self.kind, "weights": self.weights.to_dict(),
                 "states": list(self.states), "measurements": list(self.measurements),
                 "gain": self.K.tolist(), "cost_per_unit_intensity": self.cost(),
-                "passive_cost_per_unit_intensity": self.passive_cost(), **self.notes}
+                "passive_cost_per_unit_intensity": _finite_or_none(self.passive_cost()),
+                **self.notes}
 
 
 def lqr_design(model="motorcycle", params=None, *, weights=None):
@@ -367,3 +374,8 @@ def _measurement_rows(rel, measurements):
             raise InputError(f"measurement {m!r} is not available to the estimator; use "
                              f"{', '.join(rel.states + rel.output_names)}")
     return np.vstack(rows_c), np.vstack(rows_w), np.vstack(rows_u)
+
+
+def _finite_or_none(value):
+    """JSON has no infinity: an unbounded cost is reported as None."""
+    return value if np.isfinite(value) else None

@@ -28,7 +28,7 @@ def register(sub):
     p.add_argument("--points-per-decade", default=None, metavar="N",
                    help="log-grid density (default 1000)")
     p.add_argument("--pade-order", default=None, metavar="N",
-                   help="Pade order of the delay for --method lyapunov (default 10)")
+                   help="Pade order of the delay for --method lyapunov (default: automatic, >= 10)")
     p.add_argument("--out", default=None, metavar="FILE.png", help="write the PSD plot here")
     add_json(p)
     p.set_defaults(run=run)
@@ -39,7 +39,6 @@ def run(args):
     from motovert.models import get_model
     from motovert.ride import (
         DEFAULT_BAND_HZ,
-        DEFAULT_PADE_ORDER,
         DEFAULT_POINTS_PER_DECADE,
         ride_response,
     )
@@ -54,7 +53,7 @@ def run(args):
         gd_n0=number(args.gd_n0, "Gd(n0)", "m^3", "road roughness"), bound=args.bound,
         speed=number(args.speed, "V", "m/s", "forward speed"), method=args.method,
         band_hz=band, points_per_decade=DEFAULT_POINTS_PER_DECADE if ppd is None else ppd,
-        pade_order=DEFAULT_PADE_ORDER if pade is None else pade)
+        pade_order=pade)
     payload = result.to_dict()
     text = result.table()
     if args.out:
