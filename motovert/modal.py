@@ -14,6 +14,8 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
 
+from motovert.errors import ConvergenceError
+
 __all__ = ["Mode", "ModalResult", "modal_analysis", "MODE_NAMES"]
 
 #: Mode names by dominant coordinate; other coordinates name their mode after themselves.
@@ -166,7 +168,14 @@ def modal_analysis(model, params=None):
     numeric = model.numeric(pset)
     M, C, K = numeric.M, numeric.C, numeric.K
     coords = model.coordinates
-    w2, phi = sla.eigh(K, M)
+    try:
+        w2, phi = sla.eigh(K, M)
+        with np.errstate(all="raise"):
+            _damped_modes(M, C, K)
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError):
+        raise ConvergenceError(f"the modes of {model.name} ({pset.name}) cannot be computed: "
+                               "the parameters are too extreme for double precision "
+                               "(check masses, inertia and stiffnesses)") from None
     undamped = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     mass = np.diag(M)
     u_fractions = (mass[:, None] * phi**2 / (mass[:, None] * phi**2).sum(axis=0)).T

@@ -235,6 +235,9 @@ def _setup(system_or_model, params, outputs, wheelbase, static_loads, waviness, 
     outputs = plant.check_names(outputs, plant.outputs, "output")
     w = check_positive(waviness, "w", "-", label="road waviness", error=InputError)
     tyres = [o for o in outputs if o.startswith("tire_force")]
+    if comfort_output not in (None, "acc_s") and comfort_output not in plant.outputs:
+        raise InputError(f"unknown comfort_output {comfort_output!r} (the body acceleration "
+                         f"to weight with Wk [m/s^2]); outputs: {', '.join(plant.outputs)}")
     comfort = comfort_output if comfort_output in outputs else None
     return _Setup(plant, outputs, tyres, _static_tire_loads(plant, tyres, static_loads),
                   comfort, w)

@@ -56,6 +56,8 @@ from motovert.errors import InputError
 
 #: ISO 8608 reference spatial frequency n0 [cycles/m].
 N0 = 0.1
+#: Most cosines of a harmonic profile (each costs its frequency, amplitude and phase).
+MAX_WAVES = 1_000_000
 
 _BOUNDS = ("lower", "mean", "upper")
 _SPACINGS = ("log", "linear")
@@ -184,6 +186,9 @@ def _positions(x, what="positions x", unit="m"):
 def _n_waves(n_waves):
     if isinstance(n_waves, bool) or not isinstance(n_waves, (int, np.integer)) or n_waves < 1:
         raise InputError(f"number of waves n_waves must be an integer >= 1, got {n_waves!r}")
+    if n_waves > MAX_WAVES:
+        raise InputError(f"number of waves n_waves must be <= {MAX_WAVES} (memory), got "
+                         f"{n_waves}")
     return int(n_waves)
 
 

@@ -142,3 +142,20 @@ def test_cli_report_bad_params(tmp_path, capsys):
     err = capsys.readouterr().err
     assert status == 2 and "unknown motorcycle parameter set 'nope'" in err
     assert not (tmp_path / "r").exists()
+
+
+def test_unwritable_target_is_refused_before_computing(tmp_path):
+    steps = []
+    with pytest.raises(InputError, match="cannot write the report folder '/proc/x'"):
+        write_report("/proc/x", "quarter_car", progress=lambda i, n, h: steps.append(i))
+    assert steps == []
+
+
+def test_bad_settings_are_refused_before_computing(tmp_path):
+    steps = []
+    with pytest.raises(InputError, match=r"forward speed V must be > 0 \[m/s\], got 0.0"):
+        write_report(tmp_path / "r", "quarter_car", speed=0.0,
+                     progress=lambda i, n, h: steps.append(i))
+    with pytest.raises(InputError, match="road class"):
+        write_report(tmp_path / "r", "quarter_car", road_classes=("Z",))
+    assert steps == [] and not (tmp_path / "r").exists()

@@ -1,6 +1,6 @@
 """``motovert active``: a controller against the passive vehicle on an ISO road and a bump."""
 
-from motovert.cli.common import add_json, add_model_options
+from motovert.cli.common import add_json, add_model_options, save_figure
 
 __all__ = ["register"]
 
@@ -47,7 +47,7 @@ def run(args):
 
         matplotlib.use("Agg")
         fig = result.plot()
-        fig.savefig(args.plot, dpi=120)
+        save_figure(fig, args.plot, "--plot")
     if result.stable is False:
         raise UnstableSystemError(f"the {args.controller} closed loop is unstable; it was not "
                                   "analysed")

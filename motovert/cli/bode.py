@@ -1,6 +1,6 @@
 """``motovert bode``: frequency response (transmissibilities by default) and a Bode plot."""
 
-from motovert.cli.common import add_json, add_model_options
+from motovert.cli.common import add_json, add_model_options, save_figure
 
 __all__ = ["register"]
 
@@ -68,7 +68,7 @@ def run(args):
     text = result.table()
     if args.out:
         fig = result.plot(db=args.db)
-        fig.savefig(args.out, dpi=120)
+        save_figure(fig, args.out, "--out")
         payload["figure"] = args.out
         text += f"\nwrote {args.out}"
     emit(args, payload, text)

@@ -2,7 +2,7 @@
 
 from motovert.models import MODELS
 
-__all__ = ["add_model_options", "add_json"]
+__all__ = ["add_model_options", "add_json", "save_figure"]
 
 
 def add_model_options(parser, params=True):
@@ -18,3 +18,31 @@ def add_model_options(parser, params=True):
 def add_json(parser):
     """``--json``: print the result as JSON."""
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def save_figure(fig, path, option="--out"):
+    """Save ``fig`` to ``path`` atomically (temporary file, then rename).
+
+    Raises
+    ------
+    InputError
+        If the file type (suffix) is not one matplotlib can write.
+    """
+    import os
+    from pathlib import Path
+
+    from motovert.errors import InputError
+
+    path = Path(path)
+    kinds = fig.canvas.get_supported_filetypes()
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in kinds:
+        raise InputError(f"{option} {str(path)!r}: unknown figure type {path.suffix!r}; "
+                         f"valid: {', '.join('.' + k for k in sorted(kinds))}")
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.{suffix}")
+    try:
+        fig.savefig(tmp, dpi=120)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path

@@ -1,7 +1,7 @@
 """``motovert ride``: random-road ride response on an ISO 8608 road at a speed."""
 
 from motovert.cli.bode import number
-from motovert.cli.common import add_json, add_model_options
+from motovert.cli.common import add_json, add_model_options, save_figure
 
 __all__ = ["register"]
 
@@ -58,7 +58,7 @@ def run(args):
     text = result.table()
     if args.out:
         fig = result.plot()
-        fig.savefig(args.out, dpi=120)
+        save_figure(fig, args.out, "--out")
         payload["figure"] = args.out
         text += f"\nwrote {args.out}"
     emit(args, payload, text)

@@ -95,6 +95,7 @@ def _profile(args):
 def _write(result, out):
     from pathlib import Path
 
+    from motovert.cli.common import save_figure
     from motovert.errors import InputError
 
     suffix = Path(out).suffix.lower()
@@ -103,8 +104,7 @@ def _write(result, out):
     elif suffix in (".png", ".pdf", ".svg"):
         from matplotlib.figure import Figure  # no pyplot: no GUI backend, nothing to close
 
-        fig = result.plot(fig=Figure(figsize=(8, 7.8)))
-        fig.savefig(out, dpi=120)
+        save_figure(result.plot(fig=Figure(figsize=(8, 7.8))), out)
     else:
         raise InputError(f"--out must end in .png, .pdf, .svg or .csv, got {str(out)!r}")
 

@@ -65,6 +65,10 @@ def write_report(out_dir="report", model="motorcycle", params=None, *, force=Fal
     Returns the path of ``report.html``.
     """
     check_target(Path(out_dir), force)  # refuse before spending time computing
+    from motovert.lti import _model
+
+    model = _model(model)
+    Context(model=model, params=model.params(params), **settings)  # validate settings first
     html, data = build_report(model, params, progress=progress, **settings)
     paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},
                           force=force)

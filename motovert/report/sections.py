@@ -19,6 +19,19 @@ class Context:
     bump_length: float = 0.5
     controller: str = "lqr"
 
+    def __post_init__(self):
+        from motovert._validate import check_positive
+        from motovert.errors import InputError
+        from motovert.road import road_class
+
+        self.speed = check_positive(self.speed, "speed V", "m/s", label="forward",
+                                    error=InputError)
+        self.bump_height = check_positive(self.bump_height, "h", "m", label="bump height",
+                                          error=InputError)
+        self.bump_length = check_positive(self.bump_length, "L", "m", label="bump length",
+                                          error=InputError)
+        self.road_classes = tuple(road_class(c).name for c in self.road_classes)
+
 
 def parameters(ctx):
     rows = ctx.params.table()

@@ -15,6 +15,18 @@ MARKER = ".motovert-report"
 
 
 def check_target(out_dir, force):
+    """Refuse, before any work, a target that is a file, unwritable or someone else's folder."""
+    out_dir = Path(out_dir)
+    parent = out_dir.resolve().parent
+    existing = next((p for p in [parent, *parent.parents] if p.exists()), None)
+    if existing is None or not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError(f"cannot write the report folder {str(out_dir)!r}: "
+                         f"{str(existing or parent)!r} is not a writable folder")
+    try:  # a real probe: permissions alone do not tell (root, read-only mounts, /proc)
+        os.rmdir(tempfile.mkdtemp(prefix=".motovert-probe-", dir=existing))
+    except OSError as exc:
+        raise InputError(f"cannot write the report folder {str(out_dir)!r}: "
+                         f"{exc.strerror}") from None
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"report folder {str(out_dir)!r} exists and is not a folder")
     if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / MARKER).exists() \
@@ -40,7 +52,11 @@ def write_outputs(out_dir, files, *, force=False):
     check_target(out_dir, force)
     parent = out_dir.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
+    try:
+        staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
+    except OSError as exc:
+        raise InputError(f"cannot write the report folder {str(out_dir)!r}: "
+                         f"{exc.strerror}") from None
     try:
         for name, text in {**files, MARKER: "written by motovert report\n"}.items():
             (staging / name).write_text(text, encoding="utf-8")

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from motovert.errors import ConvergenceError
+
 __all__ = ["SimulationResult", "lift_off_intervals"]
 
 
@@ -63,7 +65,8 @@ def _crossing(t, y, i):
 def _finite(value):
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"a simulation summary is not finite: {value}")
+        raise ConvergenceError(f"the simulation diverged: a summary value is {value}; check "
+                               "the parameters, or lower dt")
     return value
 
 
