@@ -168,22 +168,27 @@ def modal_analysis(model, params=None):
     numeric = model.numeric(pset)
     M, C, K = numeric.M, numeric.C, numeric.K
     coords = model.coordinates
+    extreme = ConvergenceError(f"the modes of {model.name} ({pset.name}) cannot be computed: "
+                               "the parameters are too extreme for double precision "
+                               "(check masses, inertia and stiffnesses)")
     try:
         w2, phi = sla.eigh(K, M)
-        with np.errstate(all="raise"):
-            _damped_modes(M, C, K)
-    except (np.linalg.LinAlgError, FloatingPointError, ValueError):
-        raise ConvergenceError(f"the modes of {model.name} ({pset.name}) cannot be computed: "
-                               "the parameters are too extreme for double precision "
-                               "(check masses, inertia and stiffnesses)") from None
+        groups = _damped_modes(M, C, K)
+    except (np.linalg.LinAlgError, ValueError):
+        raise extreme from None
     undamped = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     mass = np.diag(M)
-    u_fractions = (mass[:, None] * phi**2 / (mass[:, None] * phi**2).sum(axis=0)).T
+    with np.errstate(all="ignore"):  # non-finite fractions are caught just below
+        u_fractions = (mass[:, None] * phi**2 / (mass[:, None] * phi**2).sum(axis=0)).T
+    if not np.all(np.isfinite(u_fractions)) or len(groups) != len(coords):
+        raise extreme
     u_names = _names(coords, u_fractions)
 
-    groups = _damped_modes(M, C, K)
-    d_fractions = np.array([mass * np.abs(v) ** 2 / (mass * np.abs(v) ** 2).sum()
-                            for _, v in groups])
+    with np.errstate(all="ignore"):
+        d_fractions = np.array([mass * np.abs(v) ** 2 / (mass * np.abs(v) ** 2).sum()
+                                for _, v in groups])
+    if not np.all(np.isfinite(d_fractions)):
+        raise extreme
     d_names = _names(coords, d_fractions)
     damped = dict(zip(d_names, groups, strict=True))
 

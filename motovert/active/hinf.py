@@ -70,9 +70,10 @@ class HinfWeights:
 
     Notes
     -----
-    The defaults are those of :class:`~motovert.active.LQRWeights` (Bryson's rule),
-    except the force: 600 N, because the worst-case (peak-gain) criterion spends
-    less effort than the average one for the same reference.
+    The scales follow Bryson's rule as :class:`~motovert.active.LQRWeights` does (4
+    rad/s^2 pitch, 20 mm travel, 2 mm tyre deflection, 300 N force), except the body:
+    0.5 m/s^2 on the Wk-weighted acceleration, since Wk already attenuates the
+    frequencies outside the 4-8 Hz band of greatest sensitivity.
     """
 
     acc_s: float = 0.5

@@ -90,10 +90,11 @@ class LQRWeights:
     -----
     The defaults follow Bryson's rule, ``q = 1 / (acceptable RMS)^2``, with acceptable
     values 1 m/s^2 (body), 4 rad/s^2 (pitch), 20 mm (travel, a fraction of the
-    ~100 mm stroke), 3 mm (tyre deflection, about 2/3 of a 500 N load change at
-    160 kN/m) and 300 N (force).  On the ``sport`` set and an ISO class C road at
-    20 m/s they lower body and pitch acceleration without raising the tyre load or
-    the travel RMS much (see the report of :func:`~motovert.active.compare`).
+    ~100 mm stroke), 2 mm (tyre deflection: a 320 N load change at 160 kN/m, a
+    quarter of the static front load) and 300 N (force).  On the ``sport`` set and an
+    ISO class C road at 20 m/s they lower body and pitch acceleration by about a fifth
+    without raising the tyre load, for about 20 % more travel (see
+    :func:`~motovert.active.compare`).
     """
 
     acc_s: float = 1.0

@@ -34,10 +34,10 @@ SCHEMA = Schema("half_car", {
 })
 
 SETS = {
-    "sport": ({"m_s": 230.0, "I_y": 55.0, "a": 0.68, "b": 0.72, "k_f": 17857.0,
-               "k_r": 21333.0, "c_f": 1400.0, "c_r": 1800.0},
+    "sport": ({"m_s": 230.0, "I_y": 55.0, "a": 0.68, "b": 0.72, "k_f": 17778.0,
+               "k_r": 21308.0, "c_f": 1400.0, "c_r": 1800.0},
               "The motorcycle 'sport' set reduced to ride rates: k_f = k_sf k_tf/(k_sf + k_tf)\n"
-              "= 20000 x 160000/180000, k_r = 24000 x 190000/214000 (rounded)."),
+              "= 20000 x 160000/180000, k_r = 24000 x 190000/214000 (rounded to 1 N/m)."),
 }
 
 PRELOADS = sp.symbols("F_f F_r")

@@ -76,12 +76,12 @@ SPORT_NOTES = """\
 A realistic road sports motorcycle with a 75 kg rider (reasoning, not a measured bike):
 wet bike about 195 kg, of which about 16 kg front and 22 kg rear unsprung (wheel, tyre,
 brakes, fork sliders; swingarm share), so sprung mass 195 - 38 + 75 = 232 ~ 230 kg.
-CG 0.72 m behind the front axle, wheelbase 1.40 m.  Pitch inertia of the sprung mass
+CG 0.68 m behind the front axle, wheelbase 1.40 m.  Pitch inertia of the sprung mass
 55 kg m^2 (radius of gyration 0.49 m).  Wheel rates: fork 2 x 9.5 N/mm at 24 deg caster
 gives 19000/cos^2(24 deg) ~ 22.8 kN/m; with stiction and sag we take 20 kN/m; rear
 shock 95 N/mm through a linkage of ratio ~0.5 gives ~24 kN/m.  Tyre radial stiffness
 160 kN/m front, 190 kN/m rear (order 1.5-2.5e5 N/m for road tyres).  Damping at wheel
-1400 and 1800 N s/m (about 0.3 of critical in bounce).  Result: bounce 2.0 Hz, pitch
+1400 and 1800 N s/m (damping ratio about 0.4 in bounce).  Result: bounce 2.0 Hz, pitch
 3.0 Hz, wheel hops 15.7 and 16.9 Hz (undamped).  Tyre damping taken as 0 (small)."""
 
 SETS = {
