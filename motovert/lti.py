@@ -24,6 +24,7 @@ import sympy as sp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import InputError
+from motovert.models import as_model
 
 __all__ = ["state_space", "single_road_state_space", "transfer_function",
            "symbolic_transfer_function", "realisation", "pade_delay", "pade_order_for",
@@ -148,7 +149,7 @@ def state_space(model, params=None, *, inputs=None, outputs=None, road="displace
     >>> sys.input_labels, sys.output_labels
     (['road'], ['acc_s', 'travel'])
     """
-    model = _model(model)
+    model = as_model(model)
     real = realisation(model, model.numeric(params), road=road, outputs=outputs)
     real = _select_inputs(real, model, inputs, road)
     return _named(real, f"{model.name}")
@@ -157,14 +158,6 @@ def state_space(model, params=None, *, inputs=None, outputs=None, road="displace
 def _named(real, name):
     return control.ss(real["A"], real["B"], real["C"], real["D"], states=real["states"],
                       inputs=real["inputs"], outputs=real["outputs"], name=name)
-
-
-def _model(model):
-    if isinstance(model, str):
-        from motovert.models import get_model
-
-        return get_model(model)
-    return model
 
 
 #: Highest Pade order offered: beyond ~40 python-control's coefficients overflow.
@@ -249,7 +242,7 @@ def single_road_state_space(model, params=None, *, speed, pade_order=None, outpu
         (at least 6) that follows the delay up to the fastest pole, see
         :func:`pade_order_for`.
     """
-    model = _model(model)
+    model = as_model(model)
     V = check_positive(speed, "speed V", "m/s", error=InputError)
     if len(model.road_inputs) != 2:
         raise InputError(f"model {model.name!r} has one road input: it needs no wheelbase delay")
@@ -311,7 +304,7 @@ def symbolic_transfer_function(model, *, output, input, s=None):
     >>> sp.limit(H, sp.Symbol("s"), 0)
     1
     """
-    model = _model(model)
+    model = as_model(model)
     s = sp.Symbol("s") if s is None else s
     model.check_outputs([output])
     lin = model.linear
@@ -332,4 +325,4 @@ def symbolic_transfer_function(model, *, output, input, s=None):
     for key, col in direct.items():
         if getattr(sig, key):
             y += rows[key][0, col] * (s if key == "road_vel" else 1)
-    return sp.factor(sp.cancel(y))
+    return sp.cancel(y)  # not factor: deterministic and fast

@@ -161,9 +161,9 @@ def modal_analysis(model, params=None):
     >>> [m.name for m in result.modes]
     ['bounce', 'wheel hop']
     """
-    from motovert.lti import _model
+    from motovert.models import as_model
 
-    model = _model(model)
+    model = as_model(model)
     pset = model.params(params)
     numeric = model.numeric(pset)
     M, C, K = numeric.M, numeric.C, numeric.K

@@ -2,8 +2,8 @@
 
 The oracle is ``tests/references/lagrangian.py``: Lagrange's equations derived with
 ``sympy.physics.mechanics`` (``LagrangesMethod``), sharing no code with the engine.  Linear
-matrices are compared symbolically, ``sympy.simplify(engine - reference) == zeros``; numeric
-checks state their tolerance and why.
+matrices are compared symbolically as exact identities (expand and cancel:
+``engine - reference == zeros``); numeric checks state their tolerance and why.
 """
 
 import numpy as np
@@ -40,12 +40,23 @@ KEYS = ("M", "C", "K", "E_road", "E_road_vel", "E_force")
 T = dynamicsymbols._t
 
 
+def _exact(expr):
+    """Decide a polynomial/rational identity deterministically: expand and cancel.
+
+    (``sympy.simplify`` may call multivariate factorisation, whose random evaluation
+    points can, rarely, take minutes; these identities need no trigonometric rewriting.)
+    """
+    if isinstance(expr, sp.MatrixBase):
+        return expr.applyfunc(lambda e: sp.cancel(sp.expand(e)))
+    return sp.cancel(sp.expand(expr))
+
+
 def assert_same_linear(linear, reference):
     """Every matrix of a LinearModel equals the reference's, symbolically."""
     for key in KEYS:
         engine, expected = getattr(linear, key), reference[key]
         assert engine.shape == expected.shape, key
-        assert sp.simplify(engine - expected) == sp.zeros(*expected.shape), key
+        assert _exact(engine - expected) == sp.zeros(*expected.shape), key
 
 
 def balanced(graph, preloads, **kwargs):
@@ -204,11 +215,11 @@ def test_motorcycle_preloads_share_the_weight_by_the_lever_rule():
     }
     assert set(sol) == set(expected)
     for symbol, value in expected.items():
-        assert sp.simplify(sol[symbol] - value) == 0, symbol
+        assert _exact(sol[symbol] - value) == 0, symbol
     # ... and the reference's preloads, solved from its own Lagrange equations.
     theirs = ref.motorcycle()["nonlinear"]["preloads"]
     for symbol, tag in zip(MOTO_PRELOADS, ("sf", "sr", "tf", "tr"), strict=True):
-        assert sp.simplify(sol[symbol] - theirs[tag]) == 0, tag
+        assert _exact(sol[symbol] - theirs[tag]) == 0, tag
 
 
 # --------------------------------------------------------------------------------------------
@@ -238,9 +249,9 @@ def test_user_tree_gives_the_same_dynamics_in_deflection_coordinates():
     S_ = sp.Matrix([[1, 1], [1, 0]])  # z_s = z_u + x_Ks, z_u = z_u
     P = user.M * (default.M * S_).inv()
     for key in ("C", "K"):
-        assert sp.simplify(getattr(user, key) - P * getattr(default, key) * S_) == sp.zeros(2)
+        assert _exact(getattr(user, key) - P * getattr(default, key) * S_) == sp.zeros(2)
     for key in ("E_road", "E_road_vel", "E_force"):
-        assert sp.simplify(getattr(user, key) - P * getattr(default, key)) == sp.zeros(2, 1)
+        assert _exact(getattr(user, key) - P * getattr(default, key)) == sp.zeros(2, 1)
 
     values = get_model("quarter_car").values()
     a, b = default.evaluate(values), user.evaluate(values)
@@ -295,10 +306,10 @@ def test_motorcycle_across_variables_are_incidence_times_node_heights():
     A = sp.Matrix(graph.incidence_matrix())
     z = sp.Matrix([eom.height[n] for n in graph.nodes[1:]])
     x = sp.Matrix([eom.across[e.name] for e in graph.edges])
-    assert sp.simplify(A.T * z - x) == sp.zeros(len(graph.edges), 1)
+    assert _exact(A.T * z - x) == sp.zeros(len(graph.edges), 1)
     assert eom.height[graph.ground] == 0
     theta, z_s = S("theta"), S("z_s")
-    assert sp.simplify(eom.height["D"] - (z_s + S("a") * sp.sin(theta))) == 0
+    assert _exact(eom.height["D"] - (z_s + S("a") * sp.sin(theta))) == 0
 
 
 # --------------------------------------------------------------------------------------------
@@ -396,10 +407,10 @@ def test_motorcycle_linearisation_at_theta_zero_is_the_linear_model():
                 + linear.K * sp.Matrix(s.q) - linear.E_road * sp.Matrix(s.road)
                 - linear.E_road_vel * sp.Matrix(s.road_vel)
                 - linear.E_force * sp.Matrix(s.force))
-    assert sp.simplify(order0) == sp.zeros(4, 1)
-    assert sp.simplify(order1 - expected) == sp.zeros(4, 1)
-    assert sp.simplify(order2) == sp.zeros(4, 1)
-    assert sp.simplify(order3) != sp.zeros(4, 1)
+    assert _exact(order0) == sp.zeros(4, 1)
+    assert _exact(order1 - expected) == sp.zeros(4, 1)
+    assert _exact(order2) == sp.zeros(4, 1)
+    assert _exact(order3) != sp.zeros(4, 1)
 
 
 # --------------------------------------------------------------------------------------------
@@ -435,9 +446,9 @@ def test_raised_arm_adds_geometric_stiffness_of_the_preload(spring_below):
     delta = height_p if spring_below else -height_p  # road node H at r = 0
     potential = k * delta**2 / 2 - F0 * delta
     hessian = sp.hessian(potential, (z, theta)).xreplace({z: 0, theta: 0})
-    assert sp.simplify(linear.K - hessian) == sp.zeros(2)
+    assert _exact(linear.K - hessian) == sp.zeros(2)
     sign = 1 if spring_below else -1
     assert sp.expand(linear.K[1, 1] - (k * x0**2 + sign * F0 * z0)) == 0
-    assert sp.simplify(linear.M - sp.diag(m, inertia)) == sp.zeros(2)
-    assert sp.simplify(linear.C - c * sp.Matrix([[1, x0], [x0, x0**2]])) == sp.zeros(2)
+    assert _exact(linear.M - sp.diag(m, inertia)) == sp.zeros(2)
+    assert _exact(linear.C - c * sp.Matrix([[1, x0], [x0, x0**2]])) == sp.zeros(2)
 

@@ -114,5 +114,9 @@ def test_vectorised_evaluate_equals_single_calls():
         for key in ("M", "C", "K", "E_road", "E_road_vel", "E_force", "q_eq"):
             np.testing.assert_allclose(getattr(many, key)[i], getattr(one, key),
                                        rtol=4 * EPS, atol=0, err_msg=f"{key}[{i}]")
+        # A static force that is zero (e.g. the body mass branch at equilibrium) is the
+        # round-off of a sum of O(weight) terms: compare it on the scale of the loads.
+        scale = max(abs(float(v)) for v in one.static_forces.values())
         for name, load in one.static_forces.items():
-            np.testing.assert_allclose(many.static_forces[name][i], load, rtol=4 * EPS)
+            np.testing.assert_allclose(many.static_forces[name][i], load, rtol=4 * EPS,
+                                       atol=8 * EPS * scale, err_msg=name)

@@ -41,8 +41,9 @@ from motovert.active.skyhook import (
     skyhook,
 )
 from motovert.errors import InputError
-from motovert.lti import _model, state_space
+from motovert.lti import state_space
 from motovert.modal import MODE_NAMES
+from motovert.models import as_model
 
 __all__ = ["CONTROLLERS", "ComparisonResult", "compare", "make_controller", "DEFAULT_BUMP"]
 
@@ -71,7 +72,7 @@ def make_controller(name, model="motorcycle", params=None, *, road_class="C", sp
     semi-active forms, also ``c_min``, ``c_max``), ``weights`` (lqr, lqg, hinf),
     ``measurements``, ``sensor_noise`` (lqg, hinf).
     """
-    model = _model(model)
+    model = as_model(model)
     if name not in CONTROLLERS:
         raise InputError(f"unknown controller {name!r}; valid: {', '.join(CONTROLLERS)}")
     if name in ("skyhook", "groundhook", "semi_active_skyhook", "semi_active_groundhook"):
@@ -379,7 +380,7 @@ def compare(model="motorcycle", params=None, controller="lqr", *, road_class="C"
 
     if on_unstable not in ("flag", "raise"):
         raise InputError(f"on_unstable must be 'flag' or 'raise', got {on_unstable!r}")
-    model = _model(model)
+    model = as_model(model)
     pset = model.params(params)
     cs = corners(model)
     if isinstance(controller, str):

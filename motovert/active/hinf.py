@@ -44,7 +44,7 @@ from motovert.active.lqr import (
 from motovert.active.plant import corners, relative_model
 from motovert.comfort import weighting_filter
 from motovert.errors import InputError, UnstableSystemError
-from motovert.lti import _model
+from motovert.models import as_model
 from motovert.road import gd_n0 as _gd_n0
 from motovert.road import white_velocity_intensity
 
@@ -112,7 +112,7 @@ def generalized_plant(model="motorcycle", params=None, *, weights=None, measurem
     info : dict
         ``nmeas``, ``ncon``, ``measurements``, ``forces``, ``road_intensity_m2_s``.
     """
-    model = _model(model)
+    model = as_model(model)
     weights = HinfWeights() if weights is None else weights
     if not isinstance(weights, HinfWeights):
         raise InputError(f"weights must be a HinfWeights, got {weights!r}")

@@ -43,7 +43,7 @@ import scipy.linalg as sla
 from motovert._validate import check_positive
 from motovert.active.plant import corners, relative_model
 from motovert.errors import InputError
-from motovert.lti import _model
+from motovert.models import as_model
 from motovert.road import gd_n0 as _gd_n0
 from motovert.road import white_velocity_intensity
 
@@ -128,7 +128,7 @@ class LQRWeights:
 
 def performance_outputs(model, rel=None):
     """The weighted outputs ``[(name, kind), ...]`` of a model (forces last)."""
-    model = _model(model)
+    model = as_model(model)
     rel = relative_model(model) if rel is None else rel
     out = [("acc_s", "acc_s")]
     if "acc_theta" in rel.output_names:
@@ -248,7 +248,7 @@ def lqr_design(model="motorcycle", params=None, *, weights=None):
     >>> design.cost() < design.passive_cost()
     True
     """
-    model = _model(model)
+    model = as_model(model)
     weights = LQRWeights() if weights is None else weights
     if not isinstance(weights, LQRWeights):
         raise InputError(f"weights must be an LQRWeights, got {weights!r}")
@@ -313,7 +313,7 @@ def lqg_design(model="motorcycle", params=None, *, weights=None, measurements=No
         Its ``controller`` is a StateSpace with states ``xhat_<xi>``, inputs the
         measurements and outputs the forces; ``L`` is the Kalman gain.
     """
-    model = _model(model)
+    model = as_model(model)
     base = lqr_design(model, params, weights=weights)
     rel = relative_model(model, params)
     if measurements is None:

@@ -37,7 +37,8 @@ import control
 import numpy as np
 
 from motovert.errors import InputError
-from motovert.lti import _model, realisation
+from motovert.lti import realisation
+from motovert.models import as_model
 
 __all__ = ["Corner", "CORNERS", "corners", "active_plant", "relative_model", "RelativeModel",
            "velocity_name", "relative_name"]
@@ -107,7 +108,7 @@ CORNERS = {
 
 def corners(model):
     """The actuated corners of a model (see :class:`Corner`)."""
-    model = _model(model)
+    model = as_model(model)
     if model.name not in CORNERS:
         raise InputError(f"no actuator corners are defined for model {model.name!r}; "
                          f"active suspension supports {', '.join(CORNERS)}")
@@ -170,7 +171,7 @@ def active_plant(model, params=None, *, name=None):
     >>> [n for n in plant.output_labels if n.startswith(("vel_", "rel_"))]
     ['vel_s', 'vel_u', 'rel_s', 'rel_u']
     """
-    model = _model(model)
+    model = as_model(model)
     numeric = model.numeric(params)
     real = realisation(model, numeric)
     n = numeric.M.shape[0]
@@ -259,7 +260,7 @@ def relative_model(model, params=None):
     >>> rm.states, rm.disturbances, rm.forces
     (['rel_s', 'rel_u', 'vel_s', 'vel_u'], ['road_vel'], ['force'])
     """
-    model = _model(model)
+    model = as_model(model)
     numeric = model.numeric(params)
     M, Cd, K = numeric.M, numeric.C, numeric.K
     Er, Ev, Ef = numeric.E_road, numeric.E_road_vel, numeric.E_force

@@ -43,7 +43,7 @@ import numpy as np
 from motovert._validate import check_nonnegative
 from motovert.active.plant import corners
 from motovert.errors import InputError
-from motovert.lti import _model
+from motovert.models import as_model
 
 __all__ = ["skyhook", "groundhook", "semi_active_skyhook", "semi_active_groundhook",
            "default_skyhook_gains", "default_groundhook_gains"]
@@ -54,7 +54,7 @@ GROUNDHOOK_ZETA = 0.2
 
 def default_skyhook_gains(model="motorcycle", params=None):
     """``{force: c_sky}`` [N s/m]: the passive damping of each suspension."""
-    model = _model(model)
+    model = as_model(model)
     values = model.params(params)
     return {c.force: float(values[c.damping]) for c in corners(model)}
 
@@ -66,7 +66,7 @@ def default_groundhook_gains(model="motorcycle", params=None):
     (the ``paper`` set): the groundhook's reaction on the body is an anti-damping that,
     near the suspension's own damping, all but cancels it (and beyond destabilises).
     """
-    model = _model(model)
+    model = as_model(model)
     values = model.params(params)
     cs = _wheeled(model, "groundhook")
     return {c.force: float(min(2 * GROUNDHOOK_ZETA * np.sqrt(values[c.tire_stiffness]
@@ -124,7 +124,7 @@ def skyhook(model="motorcycle", params=None, *, gain=None):
     >>> K.input_labels, K.output_labels, K.D.tolist()
     (['vel_front', 'vel_rear'], ['force_front', 'force_rear'], [[-1500.0, 0.0], [0.0, -1500.0]])
     """
-    model = _model(model)
+    model = as_model(model)
     cs = corners(model)
     gains = _gains(model, cs, gain, default_skyhook_gains(model, params), "skyhook")
     D = np.diag([-gains[c.force] for c in cs]) + 0.0  # + 0.0: no signed zeros
@@ -142,7 +142,7 @@ def groundhook(model="motorcycle", params=None, *, gain=None):
     control.StateSpace
         Static gain, inputs ``vel_uf``, ``vel_ur`` (``vel_u``), outputs the forces.
     """
-    model = _model(model)
+    model = as_model(model)
     cs = _wheeled(model, "groundhook")
     gains = _gains(model, cs, gain, default_groundhook_gains(model, params), "groundhook")
     D = np.diag([gains[c.force] for c in cs])
@@ -161,7 +161,7 @@ def _clipped(desired, v_rel, c_min, c_max):
 
 
 def _semi_active(model, params, gain, c_min, c_max, kind):
-    model = _model(model)
+    model = as_model(model)
     cs = _wheeled(model, f"semi-active {kind}")
     if kind == "skyhook":
         gains = _gains(model, cs, gain, default_skyhook_gains(model, params), kind)

@@ -145,7 +145,10 @@ class LinearModel:
     @cached_property
     def static_residual(self):
         """``-R`` at rest in the reference configuration: zero iff it is the equilibrium."""
-        return -self._at(self.eom.residuals, self._reference).applyfunc(sp.simplify)
+        # expand + cancel decides these rational identities deterministically (simplify may
+        # call multivariate factorisation with random points, occasionally very slow)
+        return -self._at(self.eom.residuals, self._reference).applyfunc(
+            lambda e: sp.cancel(sp.expand(e)))
 
     def output(self, expr, point=None):
         """Linearise any expression of the signals into its rows.
@@ -246,7 +249,7 @@ class LinearModel:
             "static": (list(static), lambdify_array(args, list(static.values()))),
             "checks": (checks, lambdify_array(self.eom.parameters, [c[0] for c in checks])
                        if checks else None),
-            "balanced": all(sp.simplify(r) == 0 for r in self.static_residual),
+            "balanced": all(r == 0 for r in self.static_residual),
         }
 
     def _parameter_checks(self):

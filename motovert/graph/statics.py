@@ -49,4 +49,5 @@ def solve_preloads(eom, preloads):
     if any(v.free_symbols & set(unknowns) for v in values):
         raise GraphError(f"the preloads {names} are statically indeterminate: the static "
                          "equations do not fix them")
-    return {u: sp.factor(sp.cancel(v)) for u, v in zip(unknowns, values, strict=True)}
+    # cancel, not factor: multivariate factorisation draws random points, sometimes slowly
+    return {u: sp.cancel(v) for u, v in zip(unknowns, values, strict=True)}

@@ -13,7 +13,7 @@ from motovert.models import half_car, motorcycle, quarter_car
 from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
 from motovert.models.parameters import ParameterSet, Schema, Spec
 
-__all__ = ["MODELS", "get_model", "STANDARD_GRAVITY", "Output", "VehicleModel",
+__all__ = ["MODELS", "get_model", "as_model", "STANDARD_GRAVITY", "Output", "VehicleModel",
            "ParameterSet", "Schema", "Spec"]
 
 _BUILDERS = {"motorcycle": motorcycle.build, "quarter_car": quarter_car.build,
@@ -41,6 +41,24 @@ def get_model(name="motorcycle"):
     """
     check_choice(name, "model", MODELS)
     return _build(name)
+
+
+def as_model(model):
+    """``model`` itself if it is a :class:`VehicleModel`, else the built-in model it names.
+
+    Raises
+    ------
+    InputError
+        For an unknown name or an object that is not a model.
+    """
+    if isinstance(model, VehicleModel):
+        return model
+    if isinstance(model, str):
+        return get_model(model)
+    from motovert.errors import InputError
+
+    raise InputError(f"expected a VehicleModel or a model name ({', '.join(MODELS)}), got "
+                     f"{type(model).__name__}")
 
 
 @cache

@@ -35,9 +35,9 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     (str, dict)
         The HTML page and the numbers of every section (``{anchor: data}``).
     """
-    from motovert.lti import _model
+    from motovert.models import as_model
 
-    model = _model(model)
+    model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
     rendered, data = [], {}
     for i, (anchor, heading, build) in enumerate(SECTIONS):
@@ -65,9 +65,9 @@ def write_report(out_dir="report", model="motorcycle", params=None, *, force=Fal
     Returns the path of ``report.html``.
     """
     check_target(Path(out_dir), force)  # refuse before spending time computing
-    from motovert.lti import _model
+    from motovert.models import as_model
 
-    model = _model(model)
+    model = as_model(model)
     Context(model=model, params=model.params(params), **settings)  # validate settings first
     html, data = build_report(model, params, progress=progress, **settings)
     paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},

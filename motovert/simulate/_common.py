@@ -212,9 +212,9 @@ class Setup:
 
 def prepare(model, params, road, speed, duration, dt, x0, forces, check_dt=True):
     """Check every input of a simulation and sample the road on the time grid."""
-    from motovert.lti import _model
+    from motovert.models import as_model
 
-    model = _model(model)
+    model = as_model(model)
     pset = model.params(params)
     t = time_grid(duration, dt)
     dt = float(dt)

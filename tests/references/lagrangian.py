@@ -167,7 +167,9 @@ def _static_preloads(system: _System, eom: sp.Matrix, q, road, force) -> dict:
     sol = sp.solve(list(static), unknowns, dict=True)
     if len(sol) != 1 or set(sol[0]) != set(unknowns):
         raise RuntimeError("static preloads are not uniquely determined")
-    return {p: sp.factor(v) for p, v in sol[0].items()}
+    # cancel, not factor/simplify: multivariate factorisation (Wang's algorithm) draws
+    # random evaluation points and can, rarely, take many minutes.
+    return {p: sp.cancel(v) for p, v in sol[0].items()}
 
 
 def _linearise(eom: sp.Matrix, q, road, force) -> dict:
@@ -185,7 +187,7 @@ def _linearise(eom: sp.Matrix, q, road, force) -> dict:
     if expr.atoms(sp.Derivative) or any(a.has(T) for a in expr.atoms(sp.Function)):
         raise RuntimeError("unreplaced time functions remain")
     at_zero = {v: 0 for v in rule.values()}
-    residual = sp.simplify(expr.xreplace(at_zero))
+    residual = expr.xreplace(at_zero).applyfunc(lambda e: sp.cancel(sp.expand(e)))
     if residual != sp.zeros(*residual.shape):
         raise RuntimeError(f"q = 0 is not an equilibrium: {residual}")
 
@@ -354,7 +356,7 @@ def _motorcycle_symbolic():
         "force": force,
         "g": G_SYM,
         "mass_matrix": lm.mass_matrix.xreplace(preloads),
-        "forcing": lm.forcing.xreplace(preloads).applyfunc(sp.simplify),
+        "forcing": lm.forcing.xreplace(preloads).applyfunc(lambda e: sp.cancel(sp.expand(e))),
         "eom": lm.eom.xreplace(preloads),
         "preloads": named,
         "heights": heights,

@@ -136,13 +136,13 @@ def test_motorcycle_api_and_geometry():
     nl = d["nonlinear"]
     zs, theta = nl["q"][:2]
     a, b, g, ms = S("a"), S("b"), S("g"), S("m_s")
-    assert sp.simplify(nl["heights"]["front"] - (zs + a * sp.sin(theta))) == 0
-    assert sp.simplify(nl["heights"]["rear"] - (zs - b * sp.sin(theta))) == 0
+    assert sp.cancel(sp.expand(nl["heights"]["front"] - (zs + a * sp.sin(theta)))) == 0
+    assert sp.cancel(sp.expand(nl["heights"]["rear"] - (zs - b * sp.sin(theta)))) == 0
     pre = nl["preloads"]
-    assert sp.simplify(pre["sf"] - ms * g * b / (a + b)) == 0
-    assert sp.simplify(pre["sr"] - ms * g * a / (a + b)) == 0
-    assert sp.simplify(pre["tf"] - pre["sf"] - S("m_uf") * g) == 0
-    assert sp.simplify(pre["tr"] - pre["sr"] - S("m_ur") * g) == 0
+    assert sp.cancel(sp.expand(pre["sf"] - ms * g * b / (a + b))) == 0
+    assert sp.cancel(sp.expand(pre["sr"] - ms * g * a / (a + b))) == 0
+    assert sp.cancel(sp.expand(pre["tf"] - pre["sf"] - S("m_uf") * g)) == 0
+    assert sp.cancel(sp.expand(pre["tr"] - pre["sr"] - S("m_ur") * g)) == 0
     # a rigid pitch of body, wheels and road together loads nothing either
     th = S("th")
     q = sp.Matrix([0, th, a * th, -b * th])
