@@ -238,7 +238,7 @@ def typos(model):
         derived = derived.subs(no_tyre_damping)
         for i in range(4):
             for j in range(4):
-                if sp.simplify(printed[i, j] - derived[i, j]) != 0:
+                if sp.expand(printed[i, j] - derived[i, j]) != 0:
                     out.append((name, i, j, printed[i, j], derived[i, j]))
     return out
 
@@ -390,7 +390,7 @@ def main(argv=None):
     print("\n1. The equations: derived from the graph, checked, and the paper's printed ones")
     M, C, K = derived_matrices(bike)
     ML, CL, KL = lagrangian_matrices()
-    same = all(sp.simplify(x - y) == sp.zeros(4, 4) for x, y in ((M, ML), (C, CL), (K, KL)))
+    same = all((x - y).expand() == sp.zeros(4, 4) for x, y in ((M, ML), (C, CL), (K, KL)))
     print(f"graph-derived M, C, K equal the independent Lagrangian's: {same}")
     found = typos(bike)
     print(f"entries where the printed eq. (33) differs from the derived one ({len(found)}):")

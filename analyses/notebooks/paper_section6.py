@@ -66,7 +66,7 @@ C = bike.linear.C.subs({sp.Symbol("c_tf"): 0, sp.Symbol("c_tr"): 0})   # no tyre
 for name, printed, derived in (("K", K_printed, K), ("C", C_printed, C)):
     for i in range(4):
         for j in range(4):
-            if sp.simplify(printed[i, j] - derived[i, j]) != 0:
+            if sp.expand(printed[i, j] - derived[i, j]) != 0:
                 print(f"{name}[{i}][{j}]: printed {printed[i, j]}, derived {derived[i, j]}")
 
 # %% [markdown]
