@@ -169,7 +169,7 @@ def _check_poles(plant, poles):
 
 
 def _speeds(speeds):
-    arr = np.atleast_1d(np.asarray(speeds, dtype=float))
+    arr = _float_array(speeds, "forward speeds V", "m/s")
     if arr.ndim != 1 or arr.size == 0:
         raise InputError("forward speeds V must be a non-empty 1-D array [m/s]")
     for v in arr:
@@ -177,13 +177,28 @@ def _speeds(speeds):
     return arr
 
 
+def _float_array(values, what, unit):
+    """``values`` as an at-least-1-D float array, or an InputError naming them."""
+    try:
+        return np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be numbers [{unit}], got {values!r}") from None
+
+
 def _road_values(road_classes, gd_n0, bound):
     """(class labels or None, Gd(n0) values [m^3])."""
     if gd_n0 is not None:
-        values = np.atleast_1d(np.asarray(gd_n0, dtype=float))
+        values = _float_array(gd_n0, "road roughness Gd(n0)", "m^3")
+        if values.ndim != 1:
+            raise InputError(f"road roughness Gd(n0) must be a number or a 1-D array [m^3], "
+                             f"got shape {values.shape}")
         return [None] * values.size, np.array([iso8608.gd_n0(float(v)) for v in values])
-    classes = [road_classes] if isinstance(road_classes, str) and len(
-        road_classes.strip()) == 1 else list(road_classes)
+    if isinstance(road_classes, str) and len(road_classes.strip()) == 1:
+        classes = [road_classes]
+    elif isinstance(road_classes, (str, list, tuple)):
+        classes = list(road_classes)
+    else:
+        classes = [road_classes]  # one class object, or a bad value named by road_class()
     labels = [iso8608.road_class(c).name for c in classes]
     if not labels:
         raise InputError("no road classes given; valid: " + ", ".join(iso8608.ISO8608_CLASSES))

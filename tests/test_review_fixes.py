@@ -69,3 +69,18 @@ def test_compare_designs_for_the_road_it_evaluates():
     result = compare("quarter_car", "mathworks", "lqg", gd_n0=gd, speed=V, bump=None)
     W = 2 * np.pi**2 * 0.1**2 * gd * V
     assert result.to_dict()["design"]["road_intensity_m2_s"] == pytest.approx(W, rel=1e-12)
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda r: r.ride_sweep("quarter_car", speeds=["a"]),
+     r"forward speeds V must be numbers \[m/s\], got \['a'\]"),
+    (lambda r: r.ride_sweep("quarter_car", speeds=[20.0], gd_n0=[[1e-5]]),
+     r"Gd\(n0\) must be a number or a 1-D array \[m\^3\], got shape \(1, 1\)"),
+    (lambda r: r.ride_response("quarter_car", road_class=5),
+     "unknown ISO 8608 road class 5; valid: A, B, C, D, E, F, G, H"),
+], ids=["speeds", "gd_n0_shape", "road_class_type"])
+def test_wrongly_typed_ride_inputs_are_input_errors(call, message):
+    from motovert import ride
+
+    with pytest.raises(InputError, match=message):
+        call(ride)
