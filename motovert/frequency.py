@@ -43,6 +43,7 @@ import sympy as sp
 
 from motovert._validate import check_positive, check_real
 from motovert.errors import InputError
+from motovert.graph import state_matrix
 
 #: Outputs :func:`transmissibility` reports by default, where the model has them: bounce,
 #: pitch, their accelerations, suspension travel and dynamic tyre load.
@@ -239,10 +240,7 @@ class _Plant:
             return np.linalg.eigvals(self.ss.A) if self.ss.nstates else np.zeros(0)
         M, C, K = (np.reshape(x, (-1,) + x.shape[-2:])[0] for x in
                    (self.numeric.M, self.numeric.C, self.numeric.K))
-        n = M.shape[0]
-        Minv = np.linalg.inv(M)
-        return np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)],
-                                           [-Minv @ K, -Minv @ C]]))
+        return np.linalg.eigvals(state_matrix(M, C, K))
 
     def response(self, freq_hz, inputs, outputs):
         """Complex response, shape batch + (n_out, n_in, n_freq), for raw input names."""

@@ -24,6 +24,7 @@ import sympy as sp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import InputError
+from motovert.graph import state_matrix
 from motovert.models import as_model
 
 __all__ = ["state_space", "single_road_state_space", "transfer_function",
@@ -74,7 +75,7 @@ def realisation(model, numeric, *, road="displacement", outputs=None):
     q = model.coordinates
     if road == "displacement":
         G = Minv @ Ev
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+        A = state_matrix(M, Cd, K, Minv)
         B = np.block([[G, np.zeros((n, nf))], [Minv @ (Er - Cd @ G), Minv @ Ef]])
         C = np.hstack([Yq, Yv])
         D_road = Y["qd"] @ G + Y["qdd"] @ Minv @ (Er - Cd @ G) + Y["road"]

@@ -15,6 +15,7 @@ import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
 
 from motovert.errors import ConvergenceError
+from motovert.graph import state_matrix
 
 __all__ = ["Mode", "ModalResult", "modal_analysis", "MODE_NAMES"]
 
@@ -118,7 +119,7 @@ def _damped_modes(M, C, K):
     """Damped eigenvalues grouped per mode with their coordinate energy fractions."""
     n = M.shape[0]
     Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    A = state_matrix(M, C, K, Minv)
     lam, vec = np.linalg.eig(A)
     groups = []
     for i in np.flatnonzero(lam.imag > 1e-9 * np.abs(lam).max(initial=1)):

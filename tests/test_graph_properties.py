@@ -120,3 +120,13 @@ def test_vectorised_evaluate_equals_single_calls():
         for name, load in one.static_forces.items():
             np.testing.assert_allclose(many.static_forces[name][i], load, rtol=4 * EPS,
                                        atol=8 * EPS * scale, err_msg=name)
+
+
+def test_state_matrix_eigenvalues_are_the_second_order_roots():
+    """det(M s^2 + C s + K) = 0 at every eigenvalue of state_matrix (a single mass: closed form)."""
+    from motovert.graph import state_matrix
+
+    m, c, k = 2.0, 3.0, 50.0
+    roots = np.roots([m, c, k])
+    lam = np.linalg.eigvals(state_matrix(np.array([[m]]), np.array([[c]]), np.array([[k]])))
+    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(roots), rtol=1e-12)

@@ -37,6 +37,7 @@ import control
 import numpy as np
 
 from motovert.errors import InputError
+from motovert.graph import state_matrix
 from motovert.lti import realisation
 from motovert.models import as_model
 
@@ -267,7 +268,7 @@ def relative_model(model, params=None):
     n, nr, nf = M.shape[0], Er.shape[1], Ef.shape[1]
     Minv = np.linalg.inv(M)
     S = _static_follow(numeric)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+    A = state_matrix(M, Cd, K, Minv)
     Bw = np.vstack([-S, Minv @ Ev])
     Bu = np.vstack([np.zeros((n, nf)), Minv @ Ef])
     maps = model.output_maps(numeric)

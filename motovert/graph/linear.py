@@ -22,7 +22,7 @@ import sympy as sp
 from motovert.errors import ConvergenceError, GraphError, ParameterError
 from motovert.graph.elements import Body, Mass, RigidArm
 
-__all__ = ["LinearModel", "NumericModel", "lambdify_array"]
+__all__ = ["LinearModel", "NumericModel", "lambdify_array", "state_matrix"]
 
 
 def lambdify_array(args, exprs):
@@ -43,6 +43,17 @@ def lambdify_array(args, exprs):
         return out.reshape(out.shape[:-1] + shape)
 
     return evaluate
+
+
+def state_matrix(M, C, K, Minv=None):
+    """First-order state matrix ``[[0, I], [-M^-1 K, -M^-1 C]]`` of ``M q'' + C q' + K q``.
+
+    Its eigenvalues are the damped eigenvalues [rad/s] of the second-order system.
+    ``Minv`` may pass an inverse of ``M`` the caller already has.
+    """
+    n = M.shape[0]
+    Minv = np.linalg.inv(M) if Minv is None else Minv
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
 
 
 @dataclass(frozen=True)
