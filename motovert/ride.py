@@ -73,7 +73,7 @@ from motovert._ride_results import RideResult, SweepResult
 from motovert._validate import check_choice, check_positive
 from motovert.comfort import comfort_category, weighting_filter, weighting_magnitude
 from motovert.errors import InputError, UnstableSystemError
-from motovert.frequency import _count, _Plant, check_band
+from motovert.frequency import _count, _delay, _Plant, check_band
 from motovert.lti import append_rear_delay, pade_order_for, realisation
 
 #: Default band of the spectral integration [Hz] (analytic tails are added outside it).
@@ -362,11 +362,7 @@ def _integrate(sp_, speeds, taus, waviness):
 def _taus(plant, speeds):
     if plant.roads[1] is None:
         return np.zeros_like(speeds)
-    if plant.wheelbase is None:
-        raise InputError(f"{plant.name} has two road inputs ({plant.roads[0]}, "
-                         f"{plant.roads[1]}): give its wheelbase= [m] for a single road at "
-                         "speed V")
-    return plant.wheelbase / speeds
+    return _delay(plant, speeds)
 
 
 def _tyre_metrics(setup, rms):
