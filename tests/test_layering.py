@@ -22,12 +22,13 @@ LAYERS = [
     ("foundation", ["motovert.errors", "motovert._validate", "motovert._files",
                     "motovert._defaults"]),
     ("engine and standards", ["motovert.graph", "motovert.road", "motovert.profiles",
+                              "motovert.excitation",
                               "motovert._iso2631_time", "motovert._iso2631_verdicts"]),
-    ("models", ["motovert.models"]),
+    ("models", ["motovert.models", "motovert.suspension"]),
     ("bridge", ["motovert.lti"]),
     ("analyses", ["motovert.modal", "motovert.frequency", "motovert.ride",
                   "motovert._ride_results", "motovert.comfort", "motovert.simulate",
-                  "motovert.active"]),
+                  "motovert.active", "motovert.analysis", "motovert.study"]),
     ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert"]),
 ]
 

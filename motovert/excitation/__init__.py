@@ -1,0 +1,1 @@
+"""Road excitation: ISO 8608 spectra, profile synthesis, deterministic profiles and recorded samples."""

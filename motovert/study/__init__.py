@@ -1,0 +1,1 @@
+"""Design studies: Monte Carlo and designs of experiments over parameter distributions."""

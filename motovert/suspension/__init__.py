@@ -1,0 +1,1 @@
+"""Real suspension hardware: damper and spring curves, bump stops, and their linearisation."""
