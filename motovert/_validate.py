@@ -9,7 +9,8 @@ import numpy as np
 from motovert.errors import InputError, ParameterError
 
 __all__ = ["check_count", "check_real", "check_positive", "check_nonnegative", "check_choice",
-           "check_uniform_time", "name_list"]
+           "check_uniform_time", "name_list", "check_speed", "check_frequencies", "check_band",
+           "FREQ_RANGE_HZ"]
 
 
 def _describe(name, label):
@@ -109,3 +110,69 @@ def check_uniform_time(t):
             f"{steps.min():.6g} to {steps.max():.6g}"
         )
     return t, float(dt)
+
+
+def check_speed(speed):
+    """Return the forward speed V [m/s] as a float if it is finite and > 0, else InputError.
+
+    The one wording of a bad speed everywhere: ``forward speed V must be > 0 [m/s]``.
+    """
+    return check_positive(speed, "V", "m/s", label="forward speed", error=InputError)
+
+
+def check_frequencies(values, name="frequency f", unit="Hz", *, allow_zero=False):
+    """Return ``values`` as a float array of frequencies: non-empty, finite, > 0 (or >= 0).
+
+    Parameters
+    ----------
+    values : array_like
+        The frequencies, any shape.
+    name, unit : str
+        Their name and unit in messages (``"frequency f"``, ``"Hz"``; ``"spatial frequency
+        n"``, ``"cycles/m"``).
+    allow_zero : bool, optional
+        Accept 0 (default False: every frequency must be > 0).
+    """
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        raise InputError(f"{name} must not be empty [{unit}]")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} must be finite [{unit}]")
+    low = float(arr.min())
+    if allow_zero and low < 0:
+        raise InputError(f"{name} must be >= 0 [{unit}], got min {low}")
+    if not allow_zero and low <= 0:
+        raise InputError(f"{name} must be > 0 [{unit}], got min {low}")
+    return arr
+
+
+#: Frequencies motovert analyses [Hz]: 1e-9 Hz (a period of 32 years) to 1e9 Hz, six decades
+#: beyond any vehicle mode on both sides, where ``omega^2 M``, the acceleration spectra
+#: (``omega^4`` times a squared gain) and the road displacement PSD (``~ f^-2``) stay far
+#: inside the float range.
+FREQ_RANGE_HZ = (1e-9, 1e9)
+
+
+def check_band(band, what="frequency band"):
+    """Return ``(f_lo, f_hi)`` [Hz] as floats if 0 < f_lo < f_hi are finite, else raise.
+
+    Both edges must lie in :data:`FREQ_RANGE_HZ` (1e-9 to 1e9 Hz).
+    """
+    try:
+        lo, hi = band
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a pair (f_lo, f_hi) [Hz], got {band!r}") from None
+    lo = check_real(lo, "f_lo", "Hz", label=f"{what} lower edge", error=InputError)
+    hi = check_real(hi, "f_hi", "Hz", label=f"{what} upper edge", error=InputError)
+    if lo <= 0:
+        raise InputError(f"{what} lower edge f_lo must be > 0 [Hz], got {lo}")
+    if hi == lo:
+        raise InputError(f"{what} is empty: f_lo = f_hi = {lo} [Hz]; need 0 < f_lo < f_hi")
+    if hi < lo:
+        raise InputError(f"{what} is inverted: f_lo = {lo} > f_hi = {hi} [Hz]; need "
+                         "0 < f_lo < f_hi")
+    low, high = FREQ_RANGE_HZ
+    if lo < low or hi > high:
+        raise InputError(f"{what} ({lo:g}, {hi:g}) [Hz] leaves the range {low:g} to {high:g} Hz "
+                         "that motovert analyses (six decades beyond any vehicle mode)")
+    return lo, hi

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from motovert import comfort
+from motovert.analysis import comfort as analysis_comfort
+from motovert.analysis import weighting as analysis_weighting
 from motovert.errors import InputError
 
 # ISO 2631-1:1997 Table 3, |Wk| at nominal third-octave frequencies (via REFERENCES.md).
@@ -230,5 +232,7 @@ def test_bad_inputs_raise_input_error(call, match):
 
 
 def test_docstring_examples_run():
-    result = doctest.testmod(comfort, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 5 and result.failed == 0
+    # motovert.comfort re-exports the two modules that hold the code and its examples
+    results = [doctest.testmod(m, optionflags=doctest.NORMALIZE_WHITESPACE)
+               for m in (analysis_weighting, analysis_comfort)]
+    assert sum(r.attempted for r in results) > 5 and all(r.failed == 0 for r in results)

@@ -185,7 +185,8 @@ def _public_packages():
 def test_api_pages_cover_every_public_module():
     text = "\n".join(p.read_text(encoding="utf-8") for p in [DOCS / "api.md",
                                                             *(DOCS / "api").glob("*.md")])
-    documented = set(re.findall(r"\.\. automodule:: (motovert[\w.]*)", text))
+    # an automodule, or an alias path declared on the page of the modules it re-exports
+    documented = set(re.findall(r"\.\. (?:automodule|py:module):: (motovert[\w.]*)", text))
     missing = [m for m in _public_packages()
                if not any(d == m or d.startswith(m + ".") for d in documented)]
     assert not missing, f"modules without an API page: {missing}"

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import motovert.analysis.frequency as analysis_frequency
 import motovert.frequency as frequency
 import motovert.plotting.frequency as plotting_frequency
 from motovert.errors import InputError
@@ -303,7 +304,8 @@ def test_result_is_frozen():
         fr.speed = 3.0
 
 
-@pytest.mark.parametrize("module", [frequency, plotting_frequency])
+# motovert.frequency re-exports motovert.analysis.frequency (and plant), which hold the examples
+@pytest.mark.parametrize("module", [analysis_frequency, plotting_frequency])
 def test_docstring_examples_run(module):
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0 and result.attempted > 0

@@ -21,14 +21,17 @@ DOCS = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 LAYERS = [
     ("foundation", ["motovert.errors", "motovert._validate", "motovert._files",
                     "motovert._defaults"]),
-    ("engine and standards", ["motovert.graph", "motovert.road", "motovert.profiles",
-                              "motovert.excitation",
-                              "motovert._iso2631_time", "motovert._iso2631_verdicts"]),
+    # motovert.road and motovert.profiles: public paths re-exporting motovert.excitation
+    ("engine and standards", ["motovert.graph", "motovert.excitation",
+                              "motovert._iso2631_time", "motovert._iso2631_verdicts",
+                              "motovert.road", "motovert.profiles"]),
     ("models", ["motovert.models", "motovert.suspension"]),
     ("bridge", ["motovert.lti"]),
-    ("analyses", ["motovert.modal", "motovert.frequency", "motovert.ride",
-                  "motovert._ride_results", "motovert.comfort", "motovert.simulate",
-                  "motovert.active", "motovert.analysis", "motovert.study"]),
+    # motovert.frequency, .ride, ._ride_results and .comfort: public paths re-exporting
+    # motovert.analysis
+    ("analyses", ["motovert.modal", "motovert.analysis", "motovert.simulate",
+                  "motovert.active", "motovert.study", "motovert.frequency", "motovert.ride",
+                  "motovert._ride_results", "motovert.comfort"]),
     ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert"]),
 ]
 

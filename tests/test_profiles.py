@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from motovert import profiles
 from motovert.errors import InputError, MotovertError
+from motovert.excitation import random_road, samples, shapes, spec, wheels
 from motovert.profiles import (
     PROFILE_KINDS,
     CosineBump,
@@ -482,6 +483,9 @@ def test_profiles_are_frozen():
         SWEEP.length = 1.0
 
 
-def test_docstring_examples_run():
-    result = doctest.testmod(profiles, optionflags=doctest.NORMALIZE_WHITESPACE)
+@pytest.mark.parametrize("module", [shapes, samples, wheels, spec, random_road],
+                         ids=lambda m: m.__name__)
+def test_docstring_examples_run(module):
+    # motovert.profiles re-exports these modules, which hold the code and its examples
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0

@@ -10,8 +10,9 @@ import sympy as sp
 from references.lagrangian import quarter_car_closed_forms
 from scipy import special
 
+import motovert.analysis.ride as analysis_ride
+import motovert.analysis.ride_spectral as analysis_ride_spectral
 import motovert.plotting.ride as plotting_ride
-import motovert.ride as ride
 from motovert import comfort, road
 from motovert.errors import InputError, UnstableSystemError
 from motovert.frequency import frequency_response
@@ -311,7 +312,8 @@ def test_sweep_plot_draws_the_metric():
         sw.plot("comfort")
 
 
-@pytest.mark.parametrize("module", [ride, plotting_ride])
+# motovert.ride re-exports motovert.analysis.ride and ride_spectral, which hold the examples
+@pytest.mark.parametrize("module", [analysis_ride, analysis_ride_spectral, plotting_ride])
 def test_docstring_examples_run(module):
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0 and result.attempted > 0

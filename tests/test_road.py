@@ -21,6 +21,7 @@ from scipy import integrate, signal
 
 from motovert import road
 from motovert.errors import InputError
+from motovert.excitation import iso8608, synthesis
 
 # ISO 8608:2016 Table 1 (via REFERENCES.md), Gd(n0) at n0 = 0.1 cycles/m in [m^3]:
 # (lower bound, geometric mean, upper bound)
@@ -403,17 +404,20 @@ def test_bad_inputs_raise_input_error(call, match):
 
 
 def test_docstring_examples_run():
-    result = doctest.testmod(road, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 10 and result.failed == 0
+    # motovert.road re-exports the two modules that hold the code (and its examples)
+    results = [doctest.testmod(m, optionflags=doctest.NORMALIZE_WHITESPACE)
+               for m in (iso8608, synthesis)]
+    assert sum(r.attempted for r in results) > 10 and all(r.failed == 0 for r in results)
 
 
-def test_road_imports_neither_control_nor_matplotlib():
+@pytest.mark.parametrize("module", [road, iso8608, synthesis], ids=lambda m: m.__name__)
+def test_road_imports_neither_control_nor_matplotlib(module):
     # the road is the data layer: static check of its imports (robust to what other
     # motovert modules import)
-    tree = ast.parse(Path(road.__file__).read_text())
+    tree = ast.parse(Path(module.__file__).read_text())
     names = {alias.name.split(".")[0] for node in ast.walk(tree)
              if isinstance(node, ast.Import) for alias in node.names}
     names |= {node.module.split(".")[0] for node in ast.walk(tree)
               if isinstance(node, ast.ImportFrom) and node.module}
     assert not names & {"control", "matplotlib"}
-    assert set(road.__all__) <= set(dir(road))
+    assert set(module.__all__) <= set(dir(module))

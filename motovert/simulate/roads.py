@@ -1,6 +1,7 @@
 """Road inputs of a time simulation: the ISO 8608 random profile and what each wheel sees.
 
-:class:`RandomRoad` is an ISO 8608 random road as a :class:`~motovert.profiles.Profile`:
+:class:`RandomRoad` is an ISO 8608 random road as a :class:`~motovert.profiles.Profile`
+(:mod:`motovert.excitation.random_road`, re-exported here with :func:`road_from_spec`):
 the harmonic superposition of :func:`motovert.road.harmonic_profile`, with its exact
 slope, so a simulation can evaluate it (and the road velocity V dr/dx) at any time.
 
@@ -16,18 +17,15 @@ Gd(n0) ISO 8608 roughness [m^3], n spatial frequency [cycles/m].
 """
 
 import math
-import secrets
 from bisect import bisect_right
-from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 
-from motovert import road as iso
 from motovert._validate import check_positive
 from motovert.errors import InputError
+from motovert.excitation.random_road import RandomRoad
+from motovert.excitation.spec import ROAD_KINDS, road_from_spec
 from motovert.profiles import (
-    PROFILE_KINDS,
     CosineBump,
     Profile,
     Ramp,
@@ -35,129 +33,10 @@ from motovert.profiles import (
     Sine,
     Step,
     Sweep,
-    profile_from_spec,
 )
 
 __all__ = ["RandomRoad", "RoadSignals", "HermiteTable", "road_from_spec", "road_frequency",
            "ROAD_KINDS"]
-
-#: Road kinds :func:`road_from_spec` knows: those of :func:`motovert.profiles.profile_from_spec`
-#: and ``"iso"`` (an ISO 8608 random road, :class:`RandomRoad`).
-ROAD_KINDS = (*PROFILE_KINDS, "iso")
-
-@dataclass(frozen=True, init=False, repr=False, eq=False)
-class RandomRoad(Profile):
-    """An ISO 8608 random road by harmonic superposition, with its exact slope.
-
-    ``r(x) = sum_i A_i cos(2 pi n_i x + phi_i)`` with the spatial frequencies n_i and
-    amplitudes ``A_i = sqrt(2 Gd(n_i) dn_i)`` of :func:`motovert.road.harmonic_components`
-    and phases phi_i uniform on [0, 2 pi) from ``numpy.random.default_rng(seed)``: the
-    same road as :func:`motovert.road.harmonic_profile` with the same arguments.
-
-    Parameters
-    ----------
-    road_class : str or float, optional
-        ISO 8608 class "A".."H" (default "C") or a value of Gd(n0) [m^3].
-    seed : int, optional
-        Seed of the phases.  ``None`` draws one at random and stores it, so
-        :meth:`to_dict` always rebuilds the same road.
-    band : (float, float), optional
-        Spatial frequency band (n1, n2) [cycles/m] (default 0.01 to 10).
-    n_waves : int, optional
-        Number of cosines (default 1000, log-spaced).
-    bound : {"mean", "lower", "upper"}, optional
-        Which Gd(n0) of the class (default its geometric mean; see
-        :func:`motovert.road.gd_n0`).
-
-    Notes
-    -----
-    The road is continuous with a continuous slope everywhere, is not zero at x = 0,
-    and never ends (``x_end`` is inf).  Its ensemble variance is
-    :func:`motovert.road.band_variance` of the band.
-
-    Examples
-    --------
-    >>> road = RandomRoad("C", seed=1, n_waves=200)
-    >>> x = np.linspace(0.0, 50.0, 11)
-    >>> from motovert.road import harmonic_profile
-    >>> bool(np.allclose(road.height(x), harmonic_profile(x, "C", seed=1, n_waves=200)))
-    True
-    """
-
-    kind: ClassVar[str] = "iso"
-    road_class: object
-    seed: int
-    band: tuple
-    n_waves: int
-    bound: str
-
-    def __init__(self, road_class="C", seed=0, band=(0.01, 10.0), n_waves=1000, bound="mean"):
-        gd = iso.gd_n0(road_class, bound)
-        n, amplitude = iso.harmonic_components(gd, band, n_waves)
-        if seed is None:
-            seed = secrets.randbits(32)
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise InputError(f"random road seed must be an integer >= 0, got {seed!r}")
-        phase = np.random.default_rng(int(seed)).uniform(0.0, 2 * np.pi, n.size)
-        label = road_class.strip().upper() if isinstance(road_class, str) else float(road_class)
-        values = {"road_class": label, "seed": int(seed),
-                  "band": (float(band[0]), float(band[1])), "n_waves": int(n_waves),
-                  "bound": bound, "gd_n0": float(gd), "_n": n,
-                  "_amplitude": amplitude, "_phase": phase}
-        for name, value in values.items():
-            object.__setattr__(self, name, value)
-
-    @property
-    def x_end(self):
-        return math.inf
-
-    @property
-    def spatial_frequencies(self):
-        """The n_i of the cosines [cycles/m]."""
-        return self._n.copy()
-
-    def to_dict(self):
-        return {"kind": self.kind, "road_class": self.road_class, "seed": self.seed,
-                "band": list(self.band), "n_waves": self.n_waves, "bound": self.bound}
-
-    def height_and_slope(self, x):
-        """Height r [m] and slope dr/dx [-] at the distances x [m], from one set of angles.
-
-        :func:`motovert.road.harmonic_sum`: rows (the last axis) of evenly spaced
-        distances take its fast path of one complex matrix product per block of samples.
-        """
-        return iso.harmonic_sum(x, self._n, self._amplitude, self._phase, slope=True)
-
-    def _height(self, x):
-        return self.height_and_slope(x)[0]
-
-    def _slope(self, x):
-        return self.height_and_slope(x)[1]
-
-    def __repr__(self):
-        return (f"RandomRoad(road_class={self.road_class!r}, seed={self.seed}, "
-                f"band={self.band}, n_waves={self.n_waves}, bound={self.bound!r})")
-
-
-def road_from_spec(kind, **kwargs):
-    """A road profile from its kind and keywords: :func:`~motovert.profiles.profile_from_spec`
-    plus ``"iso"`` (keywords of :class:`RandomRoad`).
-
-    Examples
-    --------
-    >>> road_from_spec("iso", road_class="B", seed=3).to_dict()["road_class"]
-    'B'
-    >>> road_from_spec("bump", height=0.05, length=0.5)
-    CosineBump(height=0.05, length=0.5, x0=0.0)
-    """
-    if kind == "iso":
-        allowed = ("road_class", "seed", "band", "n_waves", "bound")
-        unknown = [k for k in kwargs if k not in allowed]
-        if unknown:
-            raise InputError(f"road profile 'iso' has no keyword {unknown[0]!r}; it takes: "
-                             f"{', '.join(allowed)}")
-        return RandomRoad(**kwargs)
-    return profile_from_spec(kind, **kwargs)
 
 
 def road_frequency(profile, speed):

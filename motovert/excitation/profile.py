@@ -1,0 +1,141 @@
+"""Road profiles: the road height as a function of distance (the common interface).
+
+A profile is an immutable object with two vectorised methods,
+
+* ``height(x)``: the road height r [m] (positive up) at the distance x [m] along the road,
+* ``slope(x)``: its derivative dr/dx [-],
+
+plus ``to_dict()`` (a plain description that
+:func:`~motovert.excitation.spec.profile_from_spec` turns back into the profile) and
+``x_end`` (the distance beyond which the road no longer changes) [m].
+
+Conventions
+-----------
+* Every analytic feature starts at its ``x0`` [m] and the road is flat at height 0
+  before it, so with ``x0 >= 0`` the road is 0 for all x < 0: a bike that starts with
+  its front wheel at x = 0 starts on flat road.
+  :class:`~motovert.excitation.samples.Samples` holds its end values.
+* Where a formula changes (a breakpoint, a kink) ``height`` and ``slope`` return the
+  value just after it (they are right-continuous).
+* :func:`~motovert.excitation.wheels.wheel_inputs` puts the front wheel at x = 0 at t = 0,
+  moving forward at the constant speed V; the rear wheel trails by the wheelbase p, so it
+  meets every point of the road p / V later.  The road velocities are V * slope, exactly.
+
+Symbols: r road height [m], x distance [m], h feature height [m], L feature length [m],
+x0 feature start [m], L_r rise length of a smoothed step [m], A amplitude [m],
+lambda wavelength [m], n = 1 / lambda spatial frequency [cycles/m], phi phase [rad],
+V forward speed [m/s], p wheelbase [m], t time [s].
+
+This module is pure numpy: it imports neither the control layer nor matplotlib.
+"""
+
+__all__ = ["Profile"]
+
+import math
+from abc import ABC, abstractmethod
+from typing import ClassVar
+
+import numpy as np
+
+from motovert._validate import check_positive, check_real
+from motovert.errors import InputError
+
+_TWO_PI = 2.0 * math.pi
+
+
+# --------------------------------------------------------------------------- helpers
+def _real(value, name, unit, label):
+    return check_real(value, name, unit, label=label, error=InputError)
+
+
+def _positive(value, name, unit, label):
+    return check_positive(value, name, unit, label=label, error=InputError)
+
+
+def _nonzero(value, name, unit, label, hint):
+    value = _real(value, name, unit, label)
+    if value == 0:
+        raise InputError(f"{label} {name} must be nonzero [{unit}] ({hint}), got 0.0")
+    return value
+
+
+def _distance(x):
+    """The distance argument as a float array, or raise if it is not finite."""
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"distance x must be real numbers [m], got {x!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise InputError("distance x must be finite [m], got NaN or inf")
+    return arr
+
+
+def _out(values, arr):
+    """Return a float for a scalar argument, else the array."""
+    return float(values) if arr.ndim == 0 else values
+
+
+def _fmt(value):
+    return repr(float(value))
+
+
+# --------------------------------------------------------------------------- base
+class Profile(ABC):
+    """Common interface of every road profile (see the module docstring).
+
+    Subclasses implement ``_height(x)`` and ``_slope(x)`` on a finite float array.
+    """
+
+    kind: ClassVar[str] = ""
+
+    def height(self, x):
+        """Road height r at the distance x.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Distance along the road [m], finite.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Road height [m], positive up; a float for a scalar ``x``, else an array
+            of the shape of ``x``.
+
+        Raises
+        ------
+        InputError
+            If ``x`` is not a finite real number or array.
+        """
+        arr = _distance(x)
+        return _out(self._height(arr), arr)
+
+    def slope(self, x):
+        """Road slope dr/dx at the distance x (see :meth:`height`) [-]."""
+        arr = _distance(x)
+        return _out(self._slope(arr), arr)
+
+    @property
+    @abstractmethod
+    def x_end(self):
+        """Distance beyond which the road height no longer changes [m] (inf if never)."""
+
+    @abstractmethod
+    def to_dict(self):
+        """A plain dict ``{"kind": ..., **parameters}`` describing the profile."""
+
+    @abstractmethod
+    def _height(self, x): ...
+
+    @abstractmethod
+    def _slope(self, x): ...
+
+    def __repr__(self):
+        spec = self.to_dict()
+        args = ", ".join(f"{k}={v!r}" for k, v in spec.items() if k != "kind")
+        return f"{type(self).__name__}({args})"
+
+
+def _set(obj, **values):
+    for name, value in values.items():
+        object.__setattr__(obj, name, value)
