@@ -9,7 +9,14 @@
 
 from typing import NamedTuple
 
-__all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_BUMP", "Bump"]
+__all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_BUMP", "Bump", "BUILTIN_MODELS", "MODEL_FILE_SUFFIXES"]
+
+#: Names of the built-in models, each the module ``motovert.models.<name>`` with its
+#: ``build()``: spelled once, here, so the command line can list them without building any.
+BUILTIN_MODELS = ("motorcycle", "quarter_car", "half_car", "motorcycle_rider")
+
+#: Suffixes of graph files that a model name may be instead (:func:`motovert.models.load_model`).
+MODEL_FILE_SUFFIXES = (".toml", ".json")
 
 #: Forward speed V [m/s] of ``ride``, ``simulate``, ``report`` and ``active`` (72 km/h).
 DEFAULT_SPEED_M_S = 20.0

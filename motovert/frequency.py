@@ -5,32 +5,10 @@ the frequency band validator and range are in :mod:`motovert._validate`.  Every 
 the same object as in its home module.
 """
 
-from motovert._validate import (  # noqa: F401
-    FREQ_RANGE_HZ,
-    check_band,
-)
-from motovert.analysis.frequency import (  # noqa: F401
-    DEFAULT_FREQ_HZ,
-    TRANSMISSIBILITY_OUTPUTS,
-    FrequencyResponse,
-    Peak,
-    frequency_response,
-    log_frequency_grid,
-    transmissibility,
-)
-from motovert.analysis.plant import (  # noqa: F401
-    Plant,
-)
+import motovert.analysis.frequency as _frequency
+from motovert._validate import FREQ_RANGE_HZ, check_band  # noqa: F401
+from motovert.analysis.frequency import *  # noqa: F403
+from motovert.analysis.plant import Plant  # noqa: F401
 
-__all__ = [
-    "Plant",
-    "FREQ_RANGE_HZ",
-    "check_band",
-    "DEFAULT_FREQ_HZ",
-    "TRANSMISSIBILITY_OUTPUTS",
-    "FrequencyResponse",
-    "Peak",
-    "frequency_response",
-    "log_frequency_grid",
-    "transmissibility",
-]
+#: Every name of the modules above, the same objects.
+__all__ = [*_frequency.__all__, "Plant", "FREQ_RANGE_HZ", "check_band"]

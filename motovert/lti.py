@@ -22,7 +22,7 @@ import control
 import numpy as np
 import sympy as sp
 
-from motovert._validate import check_choice, check_positive, name_list
+from motovert._validate import check_choice, check_positive, check_speed, name_list
 from motovert.errors import InputError
 from motovert.graph import state_matrix
 from motovert.models import as_model
@@ -244,7 +244,7 @@ def single_road_state_space(model, params=None, *, speed, pade_order=None, outpu
         :func:`pade_order_for`.
     """
     model = as_model(model)
-    V = check_positive(speed, "speed V", "m/s", error=InputError)
+    V = check_speed(speed)
     if len(model.road_inputs) != 2:
         raise InputError(f"model {model.name!r} has one road input: it needs no wheelbase delay")
     numeric = model.numeric(params)

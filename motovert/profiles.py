@@ -7,38 +7,16 @@ descriptions :mod:`motovert.excitation.spec`.  Every name is the same object as 
 home module.
 """
 
-from motovert.excitation.profile import (  # noqa: F401
-    Profile,
-)
-from motovert.excitation.samples import (  # noqa: F401
-    Samples,
-)
-from motovert.excitation.shapes import (  # noqa: F401
-    CosineBump,
-    Ramp,
-    Sine,
-    Step,
-    Sweep,
-)
-from motovert.excitation.spec import (  # noqa: F401
-    PROFILE_KINDS,
-    profile_from_spec,
-)
-from motovert.excitation.wheels import (  # noqa: F401
-    WheelInputs,
-    wheel_inputs,
-)
+import motovert.excitation.profile as _profile
+import motovert.excitation.samples as _samples
+import motovert.excitation.shapes as _shapes
+import motovert.excitation.spec as _spec
+import motovert.excitation.wheels as _wheels
+from motovert.excitation.profile import *  # noqa: F403
+from motovert.excitation.samples import *  # noqa: F403
+from motovert.excitation.shapes import *  # noqa: F403
+from motovert.excitation.spec import *  # noqa: F403
+from motovert.excitation.wheels import *  # noqa: F403
 
-__all__ = [
-    "Profile",
-    "Step",
-    "Ramp",
-    "CosineBump",
-    "Sine",
-    "Sweep",
-    "Samples",
-    "WheelInputs",
-    "wheel_inputs",
-    "profile_from_spec",
-    "PROFILE_KINDS",
-]
+#: Every name of the modules above, the same objects.
+__all__ = [*_profile.__all__, *_shapes.__all__, *_samples.__all__, *_wheels.__all__, *_spec.__all__]

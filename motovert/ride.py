@@ -7,34 +7,9 @@ The entry points and the method are :mod:`motovert.analysis.ride`; the spectral 
 module.
 """
 
-from motovert.analysis.ride import (  # noqa: F401
-    ride_response,
-    ride_sweep,
-)
-from motovert.analysis.ride_lyapunov import (  # noqa: F401
-    DEFAULT_PADE_ORDER,
-)
-from motovert.analysis.ride_results import (  # noqa: F401
-    RideResult,
-    SweepResult,
-)
-from motovert.analysis.ride_setup import (  # noqa: F401
-    LIFT_OFF_LOAD_RATIO,
-)
-from motovert.analysis.ride_spectral import (  # noqa: F401
-    DEFAULT_BAND_HZ,
-    DEFAULT_POINTS_PER_DECADE,
-    ride_frequency_grid,
-)
+import motovert.analysis.ride as _ride
+from motovert.analysis.ride import *  # noqa: F403
+from motovert.analysis.ride_lyapunov import DEFAULT_PADE_ORDER  # noqa: F401
 
-__all__ = [
-    "ride_response",
-    "ride_sweep",
-    "LIFT_OFF_LOAD_RATIO",
-    "DEFAULT_BAND_HZ",
-    "DEFAULT_POINTS_PER_DECADE",
-    "ride_frequency_grid",
-    "DEFAULT_PADE_ORDER",
-    "RideResult",
-    "SweepResult",
-]
+#: Every name of the modules above, the same objects.
+__all__ = [*_ride.__all__, "DEFAULT_PADE_ORDER"]

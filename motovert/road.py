@@ -6,50 +6,10 @@ with those spectra (harmonic superposition, shaping filter, the two wheels) are
 module, so ``from motovert.road import gd_n0`` keeps working.
 """
 
-from motovert.excitation.iso8608 import (  # noqa: F401
-    ISO8608_CLASSES,
-    N0,
-    RoadClass,
-    acceleration_psd,
-    band_variance,
-    gd_n0,
-    road_class,
-    spatial_psd,
-    temporal_psd,
-    velocity_psd,
-    velocity_psd_level,
-    white_velocity_intensity,
-)
-from motovert.excitation.synthesis import (  # noqa: F401
-    MAX_WAVES,
-    front_rear_profiles,
-    harmonic_components,
-    harmonic_profile,
-    harmonic_sum,
-    shaping_filter_coefficients,
-    shaping_filter_profile,
-    shaping_filter_psd,
-)
+import motovert.excitation.iso8608 as _iso8608
+import motovert.excitation.synthesis as _synthesis
+from motovert.excitation.iso8608 import *  # noqa: F403
+from motovert.excitation.synthesis import *  # noqa: F403
 
-__all__ = [
-    "RoadClass",
-    "ISO8608_CLASSES",
-    "N0",
-    "road_class",
-    "gd_n0",
-    "spatial_psd",
-    "temporal_psd",
-    "velocity_psd",
-    "acceleration_psd",
-    "velocity_psd_level",
-    "white_velocity_intensity",
-    "band_variance",
-    "MAX_WAVES",
-    "harmonic_components",
-    "harmonic_profile",
-    "harmonic_sum",
-    "shaping_filter_coefficients",
-    "shaping_filter_psd",
-    "shaping_filter_profile",
-    "front_rear_profiles",
-]
+#: Every name of the modules above, the same objects.
+__all__ = [*_iso8608.__all__, *_synthesis.__all__]

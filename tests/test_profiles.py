@@ -489,3 +489,43 @@ def test_docstring_examples_run(module):
     # motovert.profiles re-exports these modules, which hold the code and its examples
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+# --------------------------------------------------------------------------- temporal content
+V_TEST = 12.5  # [m/s]: every expected value below is a closed form in V
+
+
+@pytest.mark.parametrize(("road", "expected", "feature"), [
+    (Sine(0.01, wavelength=4.0), V_TEST / 4.0, "wavelength 4 m"),
+    (Sweep(0.01, wavelength_start=8.0, wavelength_end=2.0, length=50.0), V_TEST / 2.0,
+     "shortest wavelength 2 m"),
+    (CosineBump(0.05, length=0.5), V_TEST / 0.5, "bump of length 0.5 m"),
+    (Step(0.05, rise_length=0.2), V_TEST / 0.4, "rise over 0.2 m"),
+    (Step(0.05), 0.0, "sharp step"),
+    (Ramp(0.1, length=2.0), V_TEST / 2.0, "ramp of length 2 m"),
+    (Samples([0.0, 0.1, 0.3, 0.4], [0.0, 0.01, 0.0, 0.02]), V_TEST / 0.2,
+     "point spacing (0.1 m)"),  # median spacing 0.1 m: the data's Nyquist V / (2 dx)
+    (Samples([0.0, 1.0], [0.02, 0.02]), 0.0, "flat"),
+])
+def test_each_profile_names_its_fastest_content(road, expected, feature):
+    from motovert.simulate import road_frequency
+
+    f, what = road.temporal_content(V_TEST)
+    assert f == pytest.approx(expected, rel=1e-15) and feature in what
+    assert road.max_temporal_frequency(V_TEST) == f
+    assert road_frequency(road, V_TEST) == (f, what)
+
+
+def test_random_road_content_is_its_fastest_wave_and_own_kinds_keep_working():
+    from motovert.simulate import RandomRoad, road_frequency
+
+    road = RandomRoad("C", seed=1, band=(0.01, 4.0), n_waves=50)
+    n_max = float(np.max(road.spatial_frequencies))
+    assert n_max < 4.0  # the bin's frequency, inside the band
+    assert road.max_temporal_frequency(V_TEST) == pytest.approx(n_max * V_TEST, rel=1e-15)
+
+    class Washboard(Step):  # a road of its own kind that gives only the frequency [Hz]
+        def max_temporal_frequency(self, speed):
+            return speed / 0.05
+
+    assert road_frequency(Washboard(0.01), V_TEST) == (V_TEST / 0.05, "the Washboard road")

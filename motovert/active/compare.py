@@ -25,7 +25,7 @@ import control
 import numpy as np
 
 from motovert._defaults import DEFAULT_BUMP as _DEFAULT_BUMP
-from motovert._validate import check_positive, check_real
+from motovert._validate import check_positive, check_real, check_speed
 from motovert.active.hinf import hinf_design
 from motovert.active.hook import (
     as_controller,
@@ -435,7 +435,7 @@ def compare(model="motorcycle", params=None, controller="lqr", *, road_class="C"
 
     if on_unstable not in ("flag", "raise"):
         raise InputError(f"on_unstable must be 'flag' or 'raise', got {on_unstable!r}")
-    speed = check_positive(speed, "V", "m/s", label="forward speed", error=InputError)
+    speed = check_speed(speed)
     bump = _check_bump(bump)
     model = as_model(model)
     pset = model.params(params)

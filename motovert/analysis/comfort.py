@@ -126,11 +126,12 @@ def comfort_category(a_w):
 
 
 def comfort_point_of(model):
-    """The output a model's comfort is judged at: ``model.comfort_point``, else ``acc_s``.
+    """The output a model's comfort is judged at: its ``comfort_point``.
 
-    Rider models name the rider (``acc_r``); the others the body's centre of mass.
+    :attr:`motovert.models.VehicleModel.comfort_point`: rider models name the rider
+    (``acc_r``); the others the body's centre of mass (``acc_s``).
     """
-    return getattr(model, "comfort_point", "acc_s")
+    return model.comfort_point
 
 
 def check_comfort_output(model, name):
@@ -304,7 +305,7 @@ def simulation_comfort(result, point=None):
         which is where the accelerations start from).
     point : str, optional
         The vertical acceleration output to judge (default the model's comfort point,
-        :func:`comfort_point_of`).
+        recorded in ``result.comfort_point``).
 
     Returns
     -------
@@ -316,11 +317,9 @@ def simulation_comfort(result, point=None):
     InputError
         An explicit ``point`` that is not an acceleration output [m/s^2].
     """
-    from motovert.models import MODELS, get_model
-
     outputs = result.deviations()
     if point is None:
-        point = comfort_point_of(get_model(result.model)) if result.model in MODELS else "acc_s"
+        point = result.comfort_point  # the model's, recorded when it ran
         if point not in outputs:
             return None
     if point not in outputs:

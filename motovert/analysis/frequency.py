@@ -41,7 +41,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from motovert._validate import FREQ_RANGE_HZ, check_band, check_count, check_speed
+from motovert._validate import (
+    FREQ_RANGE_HZ,
+    check_band,
+    check_count,
+    check_frequencies,
+    check_speed,
+)
 from motovert.analysis.plant import Plant
 from motovert.errors import InputError
 
@@ -105,11 +111,7 @@ def _grid(freq_hz, omega):
     if arr.ndim != 1 or arr.size == 0:
         raise InputError(f"frequency grid {name} must be a non-empty 1-D array [{unit}], "
                          f"got shape {np.shape(values)}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"frequency grid {name} must be finite [{unit}]")
-    if np.any(arr < 0):
-        raise InputError(f"frequency grid {name} must be >= 0 [{unit}], got min "
-                         f"{float(arr.min())}")
+    check_frequencies(arr, f"frequency grid {name}", unit, allow_zero=True)
     f = arr if omega is None else arr / (2 * np.pi)
     if np.any(f > FREQ_RANGE_HZ[1]):
         raise InputError(f"frequency grid {name} must be <= {FREQ_RANGE_HZ[1]:g} Hz "

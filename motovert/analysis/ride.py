@@ -91,6 +91,7 @@ from motovert.analysis.ride_spectral import (
 )
 from motovert.analysis.weighting import weighting_magnitude
 from motovert.errors import InputError
+from motovert.excitation import iso8608
 
 _METHODS = ("spectral", "lyapunov")
 
@@ -151,7 +152,7 @@ def ride_sweep(system_or_model, params=None, *, speeds, road_classes="ABCDEFGH",
                    comfort_output)
     V = _speeds(speeds)
     labels, gds = _road_values(road_classes, gd_n0, check_choice(bound, "road class bound",
-                                                                 ("mean", "lower", "upper")))
+                                                                 iso8608.BOUNDS))
     with _overflow_guard(V, gds, setup.waviness, band_hz, freq_hz):
         f, _, _, rms, _, limited = _spectral_sweep(setup, V, gds, band_hz, points_per_decade,
                                                    freq_hz)
@@ -250,7 +251,7 @@ def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, g
     V = _speeds(speed)
     if V.size != 1:
         raise InputError("ride_response takes one speed V [m/s]; use ride_sweep for many")
-    bound = check_choice(bound, "road class bound", ("mean", "lower", "upper"))
+    bound = check_choice(bound, "road class bound", iso8608.BOUNDS)
     labels, gds = _road_values(road_class, None if gd_n0 is None else [gd_n0], bound)
     if gds.size != 1:
         raise InputError("ride_response takes one road class; use ride_sweep for many")

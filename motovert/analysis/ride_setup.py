@@ -14,7 +14,7 @@ import sympy as sp
 from scipy import special
 
 from motovert._iso2631_verdicts import spectral_comfort
-from motovert._validate import check_positive
+from motovert._validate import check_positive, check_speed
 from motovert.analysis.comfort import comfort_point_of
 from motovert.analysis.plant import Plant
 from motovert.errors import InputError, UnstableSystemError
@@ -42,7 +42,7 @@ def _speeds(speeds):
     if arr.ndim != 1 or arr.size == 0:
         raise InputError("forward speeds V must be a non-empty 1-D array [m/s]")
     for v in arr:
-        check_positive(v, "V", "m/s", label="forward speed", error=InputError)
+        check_speed(v)
     return arr
 
 

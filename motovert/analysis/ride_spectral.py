@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import special
 
-from motovert._validate import check_band, check_count
+from motovert._validate import check_band, check_count, check_frequencies
 from motovert.analysis.ride_setup import _check_poles, _taus
 from motovert.analysis.weighting import weighting_magnitude
 from motovert.errors import InputError
@@ -85,9 +85,9 @@ def _custom_grid(freq_hz):
     if f.ndim != 1 or f.size < 2:
         raise InputError(f"ride frequency grid freq_hz must be 1-D with at least 2 values [Hz], "
                          f"got shape {f.shape}")
-    if not np.all(np.isfinite(f)) or f[0] <= 0 or np.any(np.diff(f) <= 0):
-        raise InputError("ride frequency grid freq_hz must be finite, > 0 and strictly "
-                         "increasing [Hz]")
+    check_frequencies(f, "ride frequency grid freq_hz", "Hz")
+    if np.any(np.diff(f) <= 0):
+        raise InputError("ride frequency grid freq_hz must be strictly increasing [Hz]")
     check_band((f[0], f[-1]), "ride frequency grid freq_hz")
     return f
 

@@ -16,14 +16,16 @@ import math
 import os
 from pathlib import Path
 
+from motovert._defaults import BUILTIN_MODELS, MODEL_FILE_SUFFIXES
+
 __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_options",
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
            "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name"]
 
-#: The built-in models (the same as :data:`motovert.models.MODELS`, which the tests
-#: check; spelled here so the parser needs no model import).
-MODELS = ("motorcycle", "quarter_car", "half_car", "motorcycle_rider")
+#: The built-in models (:data:`motovert.models.MODELS`), from the light module that spells
+#: them once, so the parser needs no model import.
+MODELS = BUILTIN_MODELS
 
 
 def figure_types():
@@ -87,17 +89,13 @@ def number(label, unit, *, kind=float, low=None, high=None, low_open=False):
     return parse
 
 
-#: Suffixes of graph files that ``--model`` takes (:func:`motovert.models.load_model`).
-MODEL_FILE_SUFFIXES = (".toml", ".json")
-
-
 def model_name(text):
     """An argparse type: a built-in model name or a graph file (``.toml``/``.json``)."""
     if text in MODELS or Path(text).suffix.lower() in MODEL_FILE_SUFFIXES:
         return text
     raise argparse.ArgumentTypeError(
         f"unknown model {text!r}; valid: {', '.join(MODELS)} or a graph file "
-        "(FILE.toml, FILE.json)")
+        f"({', '.join('FILE' + s for s in MODEL_FILE_SUFFIXES)})")
 
 
 def add_model_options(parser, params=True):

@@ -124,6 +124,26 @@ class Profile(ABC):
     def to_dict(self):
         """A plain dict ``{"kind": ..., **parameters}`` describing the profile."""
 
+    def temporal_content(self, speed):
+        """The road's fastest content at the wheel at the speed V [m/s].
+
+        A feature of duration tau counts as one period, f = 1 / tau.  Each profile kind
+        says what carries it (a wavelength, a bump length, a point spacing).
+
+        Returns
+        -------
+        (float or None, str)
+            The frequency f [Hz] (0: nothing to resolve; None: unknown) and a description
+            of the feature that sets it.
+        """
+        return None, f"a {type(self).__name__} road of unknown content"
+
+    def max_temporal_frequency(self, speed):
+        """The highest significant temporal frequency f [Hz] at the speed V [m/s] (None if
+        unknown): the first item of :meth:`temporal_content`.  A profile of its own kind may
+        define just this method."""
+        return self.temporal_content(speed)[0]
+
     @abstractmethod
     def _height(self, x): ...
 

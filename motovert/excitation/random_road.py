@@ -90,6 +90,11 @@ class RandomRoad(Profile):
         return {"kind": self.kind, "road_class": self.road_class, "seed": self.seed,
                 "band": list(self.band), "n_waves": self.n_waves, "bound": self.bound}
 
+    def temporal_content(self, speed):
+        """n_max V: the frequency of the fastest wave at the wheel."""
+        n_max = float(np.max(self._n))
+        return n_max * speed, f"the ISO 8608 road's fastest wave ({n_max:.4g} cycles/m)"
+
     def height_and_slope(self, x):
         """Height r [m] and slope dr/dx [-] at the distances x [m], from one set of angles.
 

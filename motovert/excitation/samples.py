@@ -148,6 +148,14 @@ class Samples(Profile):
     def to_dict(self):
         return {"kind": self.kind, "x": self.x.tolist(), "h": self.h.tolist()}
 
+    def temporal_content(self, speed):
+        """V / (2 dx), dx the median spacing of the points (the data's Nyquist frequency);
+        0 for a flat profile."""
+        if not np.any(self.h != self.h[0]):
+            return 0.0, "a flat sampled profile"
+        dx = float(np.median(np.diff(self.x)))
+        return speed / (2 * dx), f"the sampled profile's point spacing ({dx:g} m)"
+
     def _height(self, x):
         return np.interp(x, self.x, self.h)
 

@@ -30,6 +30,13 @@ from motovert.excitation.profile import (
 )
 
 
+def _set_feature(obj, what, hint, height, length, x0):
+    """Store the checked height h [m] (nonzero), length L [m] (> 0) and start x0 [m]."""
+    _set(obj, h=_nonzero(height, "h", "m", f"{what} height", hint),
+         length=_positive(length, "L", "m", f"{what} length"),
+         x0=_real(x0, "x0", "m", f"{what} start"))
+
+
 # --------------------------------------------------------------------------- step
 @dataclass(frozen=True, init=False, repr=False)
 class Step(Profile):
@@ -97,6 +104,12 @@ class Step(Profile):
         return {"kind": self.kind, "height": self.h, "x0": self.x0,
                 "rise_length": self.rise_length}
 
+    def temporal_content(self, speed):
+        """V / (2 L_r) (the half cosine of the rise); 0 for a sharp step, applied exactly."""
+        if self.rise_length == 0:
+            return 0.0, "a sharp step (its jump is applied exactly)"
+        return speed / (2 * self.rise_length), f"the step's rise over {self.rise_length:g} m"
+
     def _height(self, x):
         s = x - self.x0
         if self.rise_length == 0:
@@ -156,12 +169,7 @@ class Ramp(Profile):
     x0: float
 
     def __init__(self, height, length, x0=0.0):
-        _set(
-            self,
-            h=_nonzero(height, "h", "m", "ramp height", "negative for a downhill ramp"),
-            length=_positive(length, "L", "m", "ramp length"),
-            x0=_real(x0, "x0", "m", "ramp start"),
-        )
+        _set_feature(self, "ramp", "negative for a downhill ramp", height, length, x0)
 
     @classmethod
     def from_slope(cls, slope_value, length, x0=0.0):
@@ -174,6 +182,10 @@ class Ramp(Profile):
     def slope_value(self):
         """Slope h / L of the ramp [-]."""
         return self.h / self.length
+
+    def temporal_content(self, speed):
+        """V / L: the ramp's duration at the wheel counts as one period."""
+        return speed / self.length, f"the ramp of length {self.length:g} m"
 
     @property
     def x_end(self):
@@ -232,12 +244,7 @@ class CosineBump(Profile):
     x0: float
 
     def __init__(self, height, length, x0=0.0):
-        _set(
-            self,
-            h=_nonzero(height, "h", "m", "bump height", "negative for a pothole"),
-            length=_positive(length, "L", "m", "bump length"),
-            x0=_real(x0, "x0", "m", "bump start"),
-        )
+        _set_feature(self, "bump", "negative for a pothole", height, length, x0)
 
     @property
     def x_end(self):
@@ -245,6 +252,10 @@ class CosineBump(Profile):
 
     def to_dict(self):
         return {"kind": self.kind, "height": self.h, "length": self.length, "x0": self.x0}
+
+    def temporal_content(self, speed):
+        """V / L: the frequency of the bump's cosine."""
+        return speed / self.length, f"the bump of length {self.length:g} m"
 
     def _inside(self, x):
         s = x - self.x0
@@ -311,6 +322,10 @@ class Sine(Profile):
     def to_dict(self):
         return {"kind": self.kind, "amplitude": self.amplitude, "wavelength": self.wavelength,
                 "phase": self.phase, "x0": self.x0}
+
+    def temporal_content(self, speed):
+        """V / lambda."""
+        return speed / self.wavelength, f"the sine of wavelength {self.wavelength:g} m"
 
     def _height(self, x):
         s = x - self.x0
@@ -400,6 +415,11 @@ class Sweep(Profile):
         return {"kind": self.kind, "amplitude": self.amplitude,
                 "wavelength_start": self.wavelength_start,
                 "wavelength_end": self.wavelength_end, "length": self.length, "x0": self.x0}
+
+    def temporal_content(self, speed):
+        """V / min(lambda_start, lambda_end): the sweep's shortest wavelength."""
+        lam = min(self.wavelength_start, self.wavelength_end)
+        return speed / lam, f"the sweep's shortest wavelength {lam:g} m"
 
     def _rate(self):
         n0 = 1.0 / self.wavelength_start

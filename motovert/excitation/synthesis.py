@@ -12,11 +12,8 @@ Two generators of the random road of :mod:`motovert.excitation.iso8608`:
 and :func:`front_rear_profiles`, the same road under both wheels, delayed by the
 wheelbase.  Pure numpy/scipy.
 
-References
-----------
-Agostinacchio, M., Ciampa, D. and Olita, S. (2014). The vibrations induced by
-surface irregularities in road pavements -- a Matlab approach. European
-Transport Research Review 6, 267-275. doi:10.1007/s12544-013-0127-8
+The harmonic road and the class-value convention follow Agostinacchio et al. (2014), see
+:mod:`motovert.excitation.iso8608`.
 """
 
 __all__ = [

@@ -7,10 +7,11 @@
 """
 
 from functools import cache
+from importlib import import_module
 from pathlib import Path
 
+from motovert._defaults import BUILTIN_MODELS, MODEL_FILE_SUFFIXES
 from motovert._validate import check_choice
-from motovert.models import half_car, motorcycle, motorcycle_rider, quarter_car
 from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
 from motovert.models.custom import load_model, model_from_graph
 from motovert.models.parameters import ParameterSet, Schema, Spec
@@ -19,15 +20,10 @@ __all__ = ["MODELS", "get_model", "as_model", "model_from_graph", "load_model",
            "is_model_file", "STANDARD_GRAVITY", "Output", "VehicleModel", "ParameterSet",
            "Schema", "Spec"]
 
-_BUILDERS = {"motorcycle": motorcycle.build, "quarter_car": quarter_car.build,
-             "half_car": half_car.build, "motorcycle_rider": motorcycle_rider.build}
+_BUILDERS = {name: import_module(f"motovert.models.{name}").build for name in BUILTIN_MODELS}
 
 #: Names of the built-in models.
 MODELS = tuple(_BUILDERS)
-
-
-#: Suffixes of graph files that :func:`get_model` reads with :func:`load_model`.
-MODEL_FILE_SUFFIXES = (".toml", ".json")
 
 
 def is_model_file(name):

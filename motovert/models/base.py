@@ -75,6 +75,10 @@ class VehicleModel:
         The value of the graph's symbol ``g`` [m/s^2] (default :data:`STANDARD_GRAVITY`).
     """
 
+    #: The output ISO 2631-1 ride comfort is judged at, the comfort point: the body's centre
+    #: of mass by default; a rider model sets the rider (``acc_r``) on its instance.
+    comfort_point = "acc_s"
+
     def __init__(self, name, graph, preloads, schema, sets, default_set, coordinate_order,
                  outputs, wheelbase=None, sketch="", layout=None, gravity=STANDARD_GRAVITY):
         self.name, self.graph, self.schema = name, graph, schema

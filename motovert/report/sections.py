@@ -38,12 +38,11 @@ class Context:
     summary: list = field(default_factory=list)
 
     def __post_init__(self):
-        from motovert._validate import check_positive
+        from motovert._validate import check_positive, check_speed
         from motovert.errors import InputError
         from motovert.road import road_class
 
-        self.speed = check_positive(self.speed, "speed V", "m/s", label="forward",
-                                    error=InputError)
+        self.speed = check_speed(self.speed)
         self.bump_height = check_positive(self.bump_height, "h", "m", label="bump height",
                                           error=InputError)
         self.bump_length = check_positive(self.bump_length, "L", "m", label="bump length",

@@ -342,5 +342,6 @@ def build_result(s, outputs, static, lift, q, qd, *, nonlinear, absolute, info):
         static=static, nonlinear=nonlinear, lift_off=lift, absolute=absolute,
         model=model.name, params=s.pset.name, road=road_summary(s.road.profile),
         speed=s.road.speed, inputs=inputs, states=states, notes=list(s.notes),
+        comfort_point=model.comfort_point,
         info={**info, "dt_requested": s.dt_requested,
               "tires": [label for _, label, _ in tyre_edges(model)]})

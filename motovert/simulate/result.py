@@ -114,6 +114,9 @@ class SimulationResult:
         models lift-off.
     first_lift_off_time : float or None
         Start of the first lift-off interval [s], None without lift-off.
+    comfort_point : str
+        The model's comfort point (:attr:`motovert.models.VehicleModel.comfort_point`), the
+        output :meth:`comfort` judges by default.
     """
 
     t: np.ndarray
@@ -131,6 +134,7 @@ class SimulationResult:
     states: dict = field(default_factory=dict, repr=False)
     info: dict = field(default_factory=dict, repr=False)
     notes: list = field(default_factory=list)
+    comfort_point: str = "acc_s"
 
     @property
     def valid(self):

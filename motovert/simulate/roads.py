@@ -21,18 +21,12 @@ from bisect import bisect_right
 
 import numpy as np
 
-from motovert._validate import check_positive
+from motovert._validate import check_positive, check_speed
 from motovert.errors import InputError
 from motovert.excitation.random_road import RandomRoad
 from motovert.excitation.spec import ROAD_KINDS, road_from_spec
 from motovert.profiles import (
-    CosineBump,
     Profile,
-    Ramp,
-    Samples,
-    Sine,
-    Step,
-    Sweep,
 )
 
 __all__ = ["RandomRoad", "RoadSignals", "HermiteTable", "road_from_spec", "road_frequency",
@@ -55,7 +49,8 @@ def road_frequency(profile, speed):
     * :class:`~motovert.profiles.Samples`: V / (2 dx) with dx the median spacing of
       the points (the Nyquist frequency of the data); 0 for a flat profile.
 
-    A profile of another kind may define ``max_temporal_frequency(speed)`` [Hz].
+    Each profile class gives its own (:meth:`~motovert.profiles.Profile.temporal_content`);
+    a profile of another kind may define just ``max_temporal_frequency(speed)`` [Hz].
 
     Parameters
     ----------
@@ -71,30 +66,11 @@ def road_frequency(profile, speed):
         of the feature that sets it.
     """
     V = float(speed)
-    if isinstance(profile, RandomRoad):
-        n_max = float(np.max(profile.spatial_frequencies))
-        return n_max * V, f"the ISO 8608 road's fastest wave ({n_max:.4g} cycles/m)"
-    if isinstance(profile, Sine):
-        return V / profile.wavelength, f"the sine of wavelength {profile.wavelength:g} m"
-    if isinstance(profile, Sweep):
-        lam = min(profile.wavelength_start, profile.wavelength_end)
-        return V / lam, f"the sweep's shortest wavelength {lam:g} m"
-    if isinstance(profile, CosineBump):
-        return V / profile.length, f"the bump of length {profile.length:g} m"
-    if isinstance(profile, Step):
-        if profile.rise_length == 0:
-            return 0.0, "a sharp step (its jump is applied exactly)"
-        return V / (2 * profile.rise_length), \
-            f"the step's rise over {profile.rise_length:g} m"
-    if isinstance(profile, Ramp):
-        return V / profile.length, f"the ramp of length {profile.length:g} m"
-    if isinstance(profile, Samples):
-        if not np.any(profile.h != profile.h[0]):
-            return 0.0, "a flat sampled profile"
-        dx = float(np.median(np.diff(profile.x)))
-        return V / (2 * dx), f"the sampled profile's point spacing ({dx:g} m)"
     own = getattr(profile, "max_temporal_frequency", None)
-    if callable(own):
+    if isinstance(profile, Profile) and (type(profile).max_temporal_frequency
+                                         is Profile.max_temporal_frequency):
+        return profile.temporal_content(V)
+    if callable(own):  # a road of its own kind that gives just the frequency
         return float(own(V)), f"the {type(profile).__name__} road"
     return None, f"a {type(profile).__name__} road of unknown content"
 
@@ -130,7 +106,7 @@ class RoadSignals:
             raise InputError(f"road must be a road profile (motovert.profiles or RandomRoad), "
                              f"got {profile!r}")
         self.profile = profile
-        self.speed = check_positive(speed, "V", "m/s", label="forward speed", error=InputError)
+        self.speed = check_speed(speed)
         self.names = list(names)
         if len(self.names) == 1:
             self.offsets = np.array([0.0])
