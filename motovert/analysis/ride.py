@@ -70,24 +70,24 @@ import numpy as np
 
 from motovert._iso2631_verdicts import DEFAULT_EXPOSURE_S, comfort_reaction, vector_sum
 from motovert._validate import check_choice
-from motovert.analysis.ride_lyapunov import _lyapunov
+from motovert.analysis.ride_lyapunov import lyapunov_response
 from motovert.analysis.ride_results import RideResult, SweepResult
 from motovert.analysis.ride_setup import (
     LIFT_OFF_LOAD_RATIO,
-    _comfort_fields,
-    _exposure,
-    _lift_off_likely,
-    _road_values,
-    _setup,
-    _speeds,
-    _tyre_metrics,
+    check_exposure,
+    check_speeds,
+    comfort_fields,
+    lift_off_verdicts,
+    road_values,
+    setup_ride,
+    tyre_metrics,
 )
 from motovert.analysis.ride_spectral import (
     DEFAULT_BAND_HZ,
     DEFAULT_POINTS_PER_DECADE,
-    _overflow_guard,
-    _spectral_sweep,
+    overflow_guard,
     ride_frequency_grid,
+    spectral_sweep,
 )
 from motovert.analysis.weighting import weighting_magnitude
 from motovert.errors import InputError
@@ -148,13 +148,13 @@ def ride_sweep(system_or_model, params=None, *, speeds, road_classes="ABCDEFGH",
     >>> sw.shape, sw.rms["acc_s"].shape
     ((2, 2), (2, 2))
     """
-    setup = _setup(system_or_model, params, outputs, wheelbase, static_loads, waviness,
+    setup = setup_ride(system_or_model, params, outputs, wheelbase, static_loads, waviness,
                    comfort_output)
-    V = _speeds(speeds)
-    labels, gds = _road_values(road_classes, gd_n0, check_choice(bound, "road class bound",
+    V = check_speeds(speeds)
+    labels, gds = road_values(road_classes, gd_n0, check_choice(bound, "road class bound",
                                                                  iso8608.BOUNDS))
-    with _overflow_guard(V, gds, setup.waviness, band_hz, freq_hz):
-        f, _, _, rms, _, limited = _spectral_sweep(setup, V, gds, band_hz, points_per_decade,
+    with overflow_guard(V, gds, setup.waviness, band_hz, freq_hz):
+        f, _, _, rms, _, limited = spectral_sweep(setup, V, gds, band_hz, points_per_decade,
                                                    freq_hz)
         aw = rms.pop("weighted_acc_wk", None)
         awe = rms.pop("weighted_acc_we", None)
@@ -163,7 +163,7 @@ def ride_sweep(system_or_model, params=None, *, speeds, road_classes="ABCDEFGH",
             otypes=[float])(aw, awe)
         comfort = None if aw is None else np.vectorize(comfort_reaction,
                                                        otypes=[object])(total)
-        loads, ratio, lift = _tyre_metrics(setup, rms)
+        loads, ratio, lift = tyre_metrics(setup, rms)
     plant = setup.plant
     return SweepResult(plant.name, plant.params, V, labels, gds, rms,
                        {o: plant.units.get(o, "") for o in rms}, aw, comfort, loads, ratio,
@@ -245,14 +245,14 @@ def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, g
     ['front', 'rear']
     """
     method = check_choice(method, "ride method", _METHODS)
-    exposure_s = _exposure(exposure_s)
-    setup = _setup(system_or_model, params, outputs, wheelbase, static_loads, waviness,
+    exposure_s = check_exposure(exposure_s)
+    setup = setup_ride(system_or_model, params, outputs, wheelbase, static_loads, waviness,
                    comfort_output)
-    V = _speeds(speed)
+    V = check_speeds(speed)
     if V.size != 1:
         raise InputError("ride_response takes one speed V [m/s]; use ride_sweep for many")
     bound = check_choice(bound, "road class bound", iso8608.BOUNDS)
-    labels, gds = _road_values(road_class, None if gd_n0 is None else [gd_n0], bound)
+    labels, gds = road_values(road_class, None if gd_n0 is None else [gd_n0], bound)
     if gds.size != 1:
         raise InputError("ride_response takes one road class; use ride_sweep for many")
     plant = setup.plant
@@ -260,14 +260,14 @@ def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, g
               "road_class": labels[0], "gd_n0": float(gds[0]), "waviness": setup.waviness,
               "speed": float(V[0])}
     if method == "lyapunov":
-        return _lyapunov(setup, common, pade_order, exposure_s)
-    with _overflow_guard(V, gds, setup.waviness, band_hz, freq_hz):
-        f, spectra, taus, rms, tail, limited = _spectral_sweep(setup, V, gds, band_hz,
+        return lyapunov_response(setup, common, pade_order, exposure_s)
+    with overflow_guard(V, gds, setup.waviness, band_hz, freq_hz):
+        f, spectra, taus, rms, tail, limited = spectral_sweep(setup, V, gds, band_hz,
                                                                points_per_decade, freq_hz)
         rms = {c: float(a[0, 0]) for c, a in rms.items()}
         aw = rms.pop("weighted_acc_wk", None)
         awe = rms.pop("weighted_acc_we", None)
-        loads, ratio, lift = _tyre_metrics(setup, rms)
+        loads, ratio, lift = tyre_metrics(setup, rms)
         G = gds[0] * V[0] ** (setup.waviness - 1) * spectra.g
         Hs = spectra.H_front if spectra.H_rear is None else (
             spectra.H_front + spectra.H_rear * np.exp(-2j * np.pi * f * taus[0]))
@@ -284,5 +284,5 @@ def ride_response(system_or_model, params=None, *, road_class="C", speed=20.0, g
         lift_off_probability={k: float(v) for k, v in lift.items()},
         band_limited=[c for c in limited if c in rms], omitted=[],
         tail_fraction={c: float(t[0]) for c, t in tail.items()}, freq_hz=f, psd=psd,
-        lift_off_likely=_lift_off_likely(ratio, lift),
-        **_comfort_fields(setup, aw, awe, exposure_s))
+        lift_off_likely=lift_off_verdicts(ratio, lift),
+        **comfort_fields(setup, aw, awe, exposure_s))

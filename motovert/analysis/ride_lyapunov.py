@@ -10,11 +10,11 @@ import scipy.linalg as sla
 
 from motovert.analysis.ride_results import RideResult
 from motovert.analysis.ride_setup import (
-    _check_poles,
-    _comfort_fields,
-    _lift_off_likely,
-    _taus,
-    _tyre_metrics,
+    check_poles,
+    comfort_fields,
+    delays,
+    lift_off_verdicts,
+    tyre_metrics,
 )
 from motovert.analysis.weighting import weighting_filter
 from motovert.errors import InputError
@@ -51,7 +51,10 @@ def _displacement_system(setup):
             list(setup.outputs))
 
 
-def _lyapunov(setup, common, pade_order, exposure_s):
+def lyapunov_response(setup, common, pade_order, exposure_s):
+    """The :class:`RideResult` of the Lyapunov method (w = 2, the rear delay as a Pade
+    approximant).
+    """
     if setup.waviness != 2.0:
         raise InputError("the Lyapunov method needs white road velocity, waviness w = 2 [-], "
                          f"got {setup.waviness}; use method='spectral'")
@@ -60,12 +63,12 @@ def _lyapunov(setup, common, pade_order, exposure_s):
     V = common["speed"]
     tau = None
     if B.shape[1] == 2:
-        tau = float(_taus(plant, np.array([V]))[0])
+        tau = float(delays(plant, np.array([V]))[0])
         if pade_order is None:
             pade_order = pade_order_for(tau, np.abs(np.linalg.eigvals(A)).max(initial=0.0),
                                         minimum=DEFAULT_PADE_ORDER)
         A, B, C, D = append_rear_delay(A, B, C, D, tau, pade_order)
-    _check_poles(plant, np.linalg.eigvals(A))
+    check_poles(plant, np.linalg.eigvals(A))
     Ai = np.linalg.inv(A)
     Cv = C @ Ai  # velocity-driven output map of the relative outputs
     # static gain H(0) = D - C A^-1 B, against the size of the terms that cancel in it
@@ -96,7 +99,7 @@ def _lyapunov(setup, common, pade_order, exposure_s):
     extra = {name: float(np.sqrt(v)) for (_, name), v in
              zip(weighted, var[len(keep):], strict=True)}
     aw, awe = extra.get("Wk"), extra.get("We")
-    loads, ratio, lift = _tyre_metrics(setup, {o: rms.get(o, np.inf) for o in setup.tyres})
+    loads, ratio, lift = tyre_metrics(setup, {o: rms.get(o, np.inf) for o in setup.tyres})
     loads = {k: v for k, v in loads.items() if np.isfinite(ratio[k])}
     ratio, lift = {k: float(ratio[k]) for k in loads}, {k: float(lift[k]) for k in loads}
     return RideResult(
@@ -105,5 +108,5 @@ def _lyapunov(setup, common, pade_order, exposure_s):
         static_tire_load=loads, tire_load_ratio=ratio, lift_off_probability=lift,
         band_limited=[], omitted=[o for o in setup.outputs if o not in rms],
         tail_fraction={}, pade_order=int(pade_order) if tau is not None else None,
-        lift_off_likely=_lift_off_likely(ratio, lift),
-        **_comfort_fields(setup, aw, awe, exposure_s))
+        lift_off_likely=lift_off_verdicts(ratio, lift),
+        **comfort_fields(setup, aw, awe, exposure_s))

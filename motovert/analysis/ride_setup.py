@@ -21,7 +21,10 @@ from motovert.errors import InputError, UnstableSystemError
 from motovert.excitation import iso8608
 
 
-def _check_poles(plant, poles):
+def check_poles(plant, poles):
+    """Raise :class:`UnstableSystemError` for an unstable or undamped mode among
+    ``poles`` [rad/s] (road-height integrators aside).
+    """
     if poles.size == 0:
         return
     scale = np.abs(poles).max()
@@ -37,7 +40,8 @@ def _check_poles(plant, poles):
 # --------------------------------------------------------------------------- setup
 
 
-def _speeds(speeds):
+def check_speeds(speeds):
+    """Forward speeds V [m/s] as a non-empty 1-D float array, each > 0, or InputError."""
     arr = _float_array(speeds, "forward speeds V", "m/s")
     if arr.ndim != 1 or arr.size == 0:
         raise InputError("forward speeds V must be a non-empty 1-D array [m/s]")
@@ -56,7 +60,7 @@ def _float_array(values, what, unit):
         raise InputError(f"{what} must be numbers [{unit}], got {values!r}") from None
 
 
-def _road_values(road_classes, gd_n0, bound):
+def road_values(road_classes, gd_n0, bound):
     """(class labels or None, Gd(n0) values [m^3])."""
     if gd_n0 is not None:
         values = _float_array(gd_n0, "road roughness Gd(n0)", "m^3")
@@ -103,7 +107,9 @@ def _static_tire_loads(plant, tyres, static_loads):
 
 
 @dataclass
-class _Setup:
+class RideSetup:
+    """The checked inputs of one ride computation (see :func:`setup_ride`)."""
+
     plant: Plant
     outputs: list
     tyres: list
@@ -114,7 +120,10 @@ class _Setup:
     n0: float = iso8608.N0
 
 
-def _setup(system_or_model, params, outputs, wheelbase, static_loads, waviness, comfort_output):
+def setup_ride(system_or_model, params, outputs, wheelbase, static_loads, waviness, comfort_output):
+    """Check the system, outputs, waviness and comfort point of a ride computation: a
+    :class:`RideSetup`.
+    """
     plant = Plant(system_or_model, params, wheelbase=wheelbase)
     plant.require_roads()
     outputs = plant.check_names(outputs, plant.outputs, "output")
@@ -132,16 +141,17 @@ def _setup(system_or_model, params, outputs, wheelbase, static_loads, waviness, 
     comfort = comfort_output if comfort_output in outputs else None
     # the frame's pitch acceleration joins the vector sum (We, k = 0.4 m/rad)
     pitch = "acc_theta" if comfort is not None and "acc_theta" in outputs else None
-    return _Setup(plant, outputs, tyres, _static_tire_loads(plant, tyres, static_loads),
+    return RideSetup(plant, outputs, tyres, _static_tire_loads(plant, tyres, static_loads),
                   comfort, w, pitch)
 
-def _taus(plant, speeds):
+def delays(plant, speeds):
+    """Wheelbase delays tau = p / V [s] per speed (zeros for one road input)."""
     if plant.roads[1] is None:
         return np.zeros_like(speeds)
     return plant.delay(speeds)
 
 
-def _tyre_metrics(setup, rms):
+def tyre_metrics(setup, rms):
     """Static loads, ratios and lift-off probabilities per wheel (arrays like rms values)."""
     loads, ratio, lift = {}, {}, {}
     for o in setup.tyres:
@@ -162,18 +172,22 @@ def _tyre_metrics(setup, rms):
 LIFT_OFF_LOAD_RATIO = 1.0 / 3.0
 
 
-def _lift_off_likely(ratio, lift):
+def lift_off_verdicts(ratio, lift):
+    """Per wheel: ``likely`` (ratio >= :data:`LIFT_OFF_LOAD_RATIO`), the probability and
+    the ratio.
+    """
     return {k: {"likely": bool(ratio[k] >= LIFT_OFF_LOAD_RATIO),
                 "probability": float(lift[k]), "load_ratio": float(ratio[k]),
                 "threshold_ratio": LIFT_OFF_LOAD_RATIO} for k in ratio}
 
 
-def _exposure(exposure_s):
+def check_exposure(exposure_s):
+    """The daily exposure duration [s] as a float > 0, or InputError."""
     return check_positive(exposure_s, "exposure", "s", label="daily exposure duration",
                           error=InputError)
 
 
-def _comfort_fields(setup, aw, awe, exposure_s):
+def comfort_fields(setup, aw, awe, exposure_s):
     """RideResult keywords of the ISO 2631-1 verdict (spectral_comfort) at the point."""
     if aw is None:
         return {"comfort": None, "comfort_point": None, "exposure_s": exposure_s}

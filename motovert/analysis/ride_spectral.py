@@ -16,7 +16,7 @@ import numpy as np
 from scipy import special
 
 from motovert._validate import check_band, check_count, check_frequencies
-from motovert.analysis.ride_setup import _check_poles, _taus
+from motovert.analysis.ride_setup import check_poles, delays
 from motovert.analysis.weighting import weighting_magnitude
 from motovert.errors import InputError
 
@@ -115,7 +115,7 @@ class _Spectra:
 
 def _spectra(setup, f):
     plant = setup.plant
-    _check_poles(plant, plant.poles())
+    check_poles(plant, plant.poles())
     front, rear, single = plant.roads
     if rear is None:
         Hf, Hr = plant.response(f, [front], setup.outputs)[:, 0, :], None
@@ -199,7 +199,7 @@ def _integrate(sp_, speeds, taus, waviness):
 
 
 @contextmanager
-def _overflow_guard(speeds, gds, waviness, band_hz, freq_hz):
+def overflow_guard(speeds, gds, waviness, band_hz, freq_hz):
     """Turn a floating-point overflow of the spectral ride computation into an InputError.
 
     It names the road inputs and says which are outside a road's range (ISO 8608:
@@ -226,12 +226,15 @@ def _overflow_guard(speeds, gds, waviness, band_hz, freq_hz):
                          "makes the problem ill-posed") from None
 
 
-def _spectral_sweep(setup, speeds, gds, band_hz, points_per_decade, freq_hz):
+def spectral_sweep(setup, speeds, gds, band_hz, points_per_decade, freq_hz):
+    """Spectral RMS values over speeds x roughness values: (grid, spectra, delays, rms,
+    tail shares, band-limited outputs).
+    """
     plant = setup.plant
     f = (_custom_grid(freq_hz) if freq_hz is not None else
          ride_frequency_grid(band_hz, points_per_decade, plant.poles()))
     spectra = _spectra(setup, f)
-    taus = _taus(plant, speeds)
+    taus = delays(plant, speeds)
     var, tail, flags = _integrate(spectra, speeds, taus, setup.waviness)
     rms = {c: np.sqrt(np.outer(var[:, k], gds)) for k, c in enumerate(spectra.columns)}
     return f, spectra, taus, rms, {c: tail[:, k] for k, c in enumerate(spectra.columns)}, [

@@ -163,7 +163,7 @@ def add_frequency_options(parser, fmin, fmax, density, *, min_density=1, total=N
 
 def frequency_band(args, fmin, fmax, what="frequency band"):
     """``(f_min, f_max)`` [Hz] of the frequency options (defaults filled in)."""
-    from motovert.frequency import check_band
+    from motovert._validate import check_band
 
     return check_band((fmin if args.fmin is None else args.fmin,
                        fmax if args.fmax is None else args.fmax), what)

@@ -122,15 +122,18 @@ def as_gd_n0(value):
 
 
 def check_waviness(waviness):
+    """The road waviness w [-] as a float > 0, or InputError."""
     return check_positive(waviness, "w", "-", label="waviness", error=InputError)
 
 
 def check_n0(n0):
+    """The reference spatial frequency n0 [cycles/m] as a float > 0, or InputError."""
     return check_positive(n0, "n0", "cycles/m", label="reference spatial frequency",
                           error=InputError)
 
 
 def check_spatial_band(band):
+    """A spatial frequency band (n1, n2) [cycles/m] with 0 < n1 < n2, or InputError."""
     try:
         n1, n2 = band
     except (TypeError, ValueError):

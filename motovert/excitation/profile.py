@@ -40,26 +40,33 @@ import numpy as np
 from motovert._validate import check_positive, check_real
 from motovert.errors import InputError
 
-_TWO_PI = 2.0 * math.pi
+TWO_PI = 2.0 * math.pi
 
 
 # --------------------------------------------------------------------------- helpers
-def _real(value, name, unit, label):
+def real_value(value, name, unit, label):
+    """A finite real profile parameter (:func:`~motovert._validate.check_real`,
+    InputError).
+    """
     return check_real(value, name, unit, label=label, error=InputError)
 
 
-def _positive(value, name, unit, label):
+def positive_value(value, name, unit, label):
+    """A finite profile parameter > 0 (:func:`~motovert._validate.check_positive`,
+    InputError).
+    """
     return check_positive(value, name, unit, label=label, error=InputError)
 
 
-def _nonzero(value, name, unit, label, hint):
-    value = _real(value, name, unit, label)
+def nonzero_value(value, name, unit, label, hint):
+    """A finite, nonzero profile parameter; ``hint`` says what its sign means."""
+    value = real_value(value, name, unit, label)
     if value == 0:
         raise InputError(f"{label} {name} must be nonzero [{unit}] ({hint}), got 0.0")
     return value
 
 
-def _distance(x):
+def as_distances(x):
     """The distance argument as a float array, or raise if it is not finite."""
     try:
         arr = np.asarray(x, dtype=float)
@@ -70,13 +77,9 @@ def _distance(x):
     return arr
 
 
-def _out(values, arr):
+def scalar_or_array(values, arr):
     """Return a float for a scalar argument, else the array."""
     return float(values) if arr.ndim == 0 else values
-
-
-def _fmt(value):
-    return repr(float(value))
 
 
 # --------------------------------------------------------------------------- base
@@ -107,13 +110,13 @@ class Profile(ABC):
         InputError
             If ``x`` is not a finite real number or array.
         """
-        arr = _distance(x)
-        return _out(self._height(arr), arr)
+        arr = as_distances(x)
+        return scalar_or_array(self._height(arr), arr)
 
     def slope(self, x):
         """Road slope dr/dx at the distance x (see :meth:`height`) [-]."""
-        arr = _distance(x)
-        return _out(self._slope(arr), arr)
+        arr = as_distances(x)
+        return scalar_or_array(self._slope(arr), arr)
 
     @property
     @abstractmethod
@@ -156,6 +159,7 @@ class Profile(ABC):
         return f"{type(self).__name__}({args})"
 
 
-def _set(obj, **values):
+def set_fields(obj, **values):
+    """Set the fields of a frozen profile dataclass once, in its constructor."""
     for name, value in values.items():
         object.__setattr__(obj, name, value)

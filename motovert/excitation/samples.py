@@ -10,7 +10,7 @@ import numpy as np
 
 from motovert._files import ROAD_FILE_MAX_BYTES, read_text_file, write_text_file
 from motovert.errors import InputError
-from motovert.excitation.profile import Profile, _fmt, _set
+from motovert.excitation.profile import Profile, set_fields
 
 
 # --------------------------------------------------------------------------- samples
@@ -59,7 +59,7 @@ class Samples(Profile):
                              f"{float(xs[i + 1])!r} follows x[{i}] = {float(xs[i])!r}")
         xs.setflags(write=False)
         hs.setflags(write=False)
-        _set(self, x=xs, h=hs, _grades=np.diff(hs) / steps)
+        set_fields(self, x=xs, h=hs, _grades=np.diff(hs) / steps)
 
     @staticmethod
     def _column(values, name, what):
@@ -111,7 +111,7 @@ class Samples(Profile):
             if not line or line.startswith("#"):
                 continue
             fields = [f.strip() for f in line.split(",")] if "," in line else line.split()
-            numbers = [_parse_float(f) for f in fields]
+            numbers = [parse_float(f) for f in fields]
             if last is None and not xs and all(v is None for v in numbers):
                 last = lineno            # the header line
                 continue
@@ -176,7 +176,12 @@ class Samples(Profile):
                 f"to {float(self.x[-1])!r} m>)")
 
 
-def _parse_float(text):
+def _fmt(value):
+    return repr(float(value))
+
+
+def parse_float(text):
+    """``float(text)``, or None where the text is not a number (a header, a typo)."""
     try:
         return float(text)
     except ValueError:

@@ -19,22 +19,15 @@ import numpy as np
 from motovert._validate import check_nonnegative
 from motovert.errors import InputError
 from motovert.excitation.profile import (
-    _TWO_PI,
+    TWO_PI,
     Profile,
-    _distance,
-    _nonzero,
-    _out,
-    _positive,
-    _real,
-    _set,
+    as_distances,
+    nonzero_value,
+    positive_value,
+    real_value,
+    scalar_or_array,
+    set_fields,
 )
-
-
-def _set_feature(obj, what, hint, height, length, x0):
-    """Store the checked height h [m] (nonzero), length L [m] (> 0) and start x0 [m]."""
-    _set(obj, h=_nonzero(height, "h", "m", f"{what} height", hint),
-         length=_positive(length, "L", "m", f"{what} length"),
-         x0=_real(x0, "x0", "m", f"{what} start"))
 
 
 # --------------------------------------------------------------------------- step
@@ -87,10 +80,10 @@ class Step(Profile):
     rise_length: float
 
     def __init__(self, height, x0=0.0, rise_length=0.0):
-        _set(
+        set_fields(
             self,
-            h=_nonzero(height, "h", "m", "step height", "negative for a step down"),
-            x0=_real(x0, "x0", "m", "step start"),
+            h=nonzero_value(height, "h", "m", "step height", "negative for a step down"),
+            x0=real_value(x0, "x0", "m", "step start"),
             rise_length=check_nonnegative(
                 rise_length, "L_r", "m", label="step rise length", error=InputError
             ),
@@ -127,9 +120,40 @@ class Step(Profile):
         return np.where(rising, 0.5 * self.h * k * np.sin(k * s), 0.0)
 
 
+# --------------------------------------------------------------------------- ramp and bump
+@dataclass(frozen=True, init=False, repr=False)
+class _Feature(Profile):
+    """A feature of height h [m] (nonzero) over the length L [m] (> 0) from x0 [m].
+
+    What a ramp and a bump share: their parameters, checked and named by the ``kind``,
+    their end ``x0 + L``, their description and their content at the wheel.
+    """
+
+    _hint: ClassVar[str] = ""
+    h: float
+    length: float
+    x0: float
+
+    def __init__(self, height, length, x0=0.0):
+        set_fields(self, h=nonzero_value(height, "h", "m", f"{self.kind} height", self._hint),
+             length=positive_value(length, "L", "m", f"{self.kind} length"),
+             x0=real_value(x0, "x0", "m", f"{self.kind} start"))
+
+    @property
+    def x_end(self):
+        return self.x0 + self.length
+
+    def to_dict(self):
+        return {"kind": self.kind, "height": self.h, "length": self.length, "x0": self.x0}
+
+    def temporal_content(self, speed):
+        """V / L: the feature's duration at the wheel counts as one period."""
+        return speed / self.length, f"the {self.kind} of length {self.length:g} m"
+
+
 # --------------------------------------------------------------------------- ramp
 @dataclass(frozen=True, init=False, repr=False)
-class Ramp(Profile):
+class Ramp(_Feature):
     """A straight ramp from x0 over the length L up to the height h, then flat.
 
     ::
@@ -164,18 +188,13 @@ class Ramp(Profile):
     """
 
     kind: ClassVar[str] = "ramp"
-    h: float
-    length: float
-    x0: float
-
-    def __init__(self, height, length, x0=0.0):
-        _set_feature(self, "ramp", "negative for a downhill ramp", height, length, x0)
+    _hint: ClassVar[str] = "negative for a downhill ramp"
 
     @classmethod
     def from_slope(cls, slope_value, length, x0=0.0):
         """A ramp of slope ``slope_value`` [-] (nonzero) over ``length`` [m] from ``x0`` [m]."""
-        grade = _nonzero(slope_value, "slope_value", "-", "ramp slope", "negative downhill")
-        length = _positive(length, "L", "m", "ramp length")
+        grade = nonzero_value(slope_value, "slope_value", "-", "ramp slope", "negative downhill")
+        length = positive_value(length, "L", "m", "ramp length")
         return cls(grade * length, length, x0)
 
     @property
@@ -183,16 +202,6 @@ class Ramp(Profile):
         """Slope h / L of the ramp [-]."""
         return self.h / self.length
 
-    def temporal_content(self, speed):
-        """V / L: the ramp's duration at the wheel counts as one period."""
-        return speed / self.length, f"the ramp of length {self.length:g} m"
-
-    @property
-    def x_end(self):
-        return self.x0 + self.length
-
-    def to_dict(self):
-        return {"kind": self.kind, "height": self.h, "length": self.length, "x0": self.x0}
 
     def _height(self, x):
         s = np.clip((x - self.x0) / self.length, 0.0, 1.0)
@@ -205,7 +214,7 @@ class Ramp(Profile):
 
 # --------------------------------------------------------------------------- bump
 @dataclass(frozen=True, init=False, repr=False)
-class CosineBump(Profile):
+class CosineBump(_Feature):
     """A (1 - cos) bump of height h and length L starting at x0; negative h is a pothole.
 
     ::
@@ -239,23 +248,7 @@ class CosineBump(Profile):
     """
 
     kind: ClassVar[str] = "bump"
-    h: float
-    length: float
-    x0: float
-
-    def __init__(self, height, length, x0=0.0):
-        _set_feature(self, "bump", "negative for a pothole", height, length, x0)
-
-    @property
-    def x_end(self):
-        return self.x0 + self.length
-
-    def to_dict(self):
-        return {"kind": self.kind, "height": self.h, "length": self.length, "x0": self.x0}
-
-    def temporal_content(self, speed):
-        """V / L: the frequency of the bump's cosine."""
-        return speed / self.length, f"the bump of length {self.length:g} m"
+    _hint: ClassVar[str] = "negative for a pothole"
 
     def _inside(self, x):
         s = x - self.x0
@@ -263,11 +256,11 @@ class CosineBump(Profile):
 
     def _height(self, x):
         s, inside = self._inside(x)
-        return np.where(inside, 0.5 * self.h * (1.0 - np.cos(_TWO_PI * s / self.length)), 0.0)
+        return np.where(inside, 0.5 * self.h * (1.0 - np.cos(TWO_PI * s / self.length)), 0.0)
 
     def _slope(self, x):
         s, inside = self._inside(x)
-        k = _TWO_PI / self.length
+        k = TWO_PI / self.length
         return np.where(inside, 0.5 * self.h * k * np.sin(k * s), 0.0)
 
 
@@ -307,12 +300,12 @@ class Sine(Profile):
     x0: float = 0.0
 
     def __post_init__(self):
-        _set(
+        set_fields(
             self,
-            amplitude=_positive(self.amplitude, "A", "m", "sine amplitude"),
-            wavelength=_positive(self.wavelength, "lambda", "m", "sine wavelength"),
-            phase=_real(self.phase, "phi", "rad", "sine phase"),
-            x0=_real(self.x0, "x0", "m", "sine start"),
+            amplitude=positive_value(self.amplitude, "A", "m", "sine amplitude"),
+            wavelength=positive_value(self.wavelength, "lambda", "m", "sine wavelength"),
+            phase=real_value(self.phase, "phi", "rad", "sine phase"),
+            x0=real_value(self.x0, "x0", "m", "sine start"),
         )
 
     @property
@@ -329,12 +322,12 @@ class Sine(Profile):
 
     def _height(self, x):
         s = x - self.x0
-        arg = _TWO_PI * s / self.wavelength + self.phase
+        arg = TWO_PI * s / self.wavelength + self.phase
         return np.where(s >= 0, self.amplitude * np.sin(arg), 0.0)
 
     def _slope(self, x):
         s = x - self.x0
-        k = _TWO_PI / self.wavelength
+        k = TWO_PI / self.wavelength
         return np.where(s >= 0, self.amplitude * k * np.cos(k * s + self.phase), 0.0)
 
 
@@ -389,17 +382,17 @@ class Sweep(Profile):
     x0: float = 0.0
 
     def __post_init__(self):
-        _set(
+        set_fields(
             self,
-            amplitude=_positive(self.amplitude, "A", "m", "sweep amplitude"),
-            wavelength_start=_positive(
+            amplitude=positive_value(self.amplitude, "A", "m", "sweep amplitude"),
+            wavelength_start=positive_value(
                 self.wavelength_start, "lambda_start", "m", "sweep start wavelength"
             ),
-            wavelength_end=_positive(
+            wavelength_end=positive_value(
                 self.wavelength_end, "lambda_end", "m", "sweep end wavelength"
             ),
-            length=_positive(self.length, "L", "m", "sweep length"),
-            x0=_real(self.x0, "x0", "m", "sweep start"),
+            length=positive_value(self.length, "L", "m", "sweep length"),
+            x0=real_value(self.x0, "x0", "m", "sweep start"),
         )
 
     @property
@@ -427,21 +420,21 @@ class Sweep(Profile):
 
     def _phase(self, s):
         n0, rate = self._rate()
-        return _TWO_PI * s * (n0 + 0.5 * rate * s)
+        return TWO_PI * s * (n0 + 0.5 * rate * s)
 
     def phase(self, x):
         """Analytic phase phi [rad] at the distance x [m]: 0 before, phi(L) after the sweep."""
-        arr = _distance(x)
+        arr = as_distances(x)
         s = np.clip(arr - self.x0, 0.0, self.length)
-        return _out(self._phase(s), arr)
+        return scalar_or_array(self._phase(s), arr)
 
     def spatial_frequency(self, x):
         """Instantaneous spatial frequency n = (dphi/dx) / (2 pi) [cycles/m]; 0 off the sweep."""
-        arr = _distance(x)
+        arr = as_distances(x)
         s = arr - self.x0
         n0, rate = self._rate()
         inside = (s >= 0) & (s < self.length)
-        return _out(np.where(inside, n0 + rate * s, 0.0), arr)
+        return scalar_or_array(np.where(inside, n0 + rate * s, 0.0), arr)
 
     def _height(self, x):
         s = x - self.x0
@@ -452,5 +445,5 @@ class Sweep(Profile):
         s = x - self.x0
         inside = (s >= 0) & (s < self.length)
         n0, rate = self._rate()
-        dphi = _TWO_PI * (n0 + rate * s)
+        dphi = TWO_PI * (n0 + rate * s)
         return np.where(inside, self.amplitude * dphi * np.cos(self._phase(s)), 0.0)

@@ -10,11 +10,11 @@ __all__ = ["PROFILE_KINDS", "profile_from_spec", "ROAD_KINDS", "road_from_spec"]
 from motovert._validate import check_choice
 from motovert.errors import InputError
 from motovert.excitation.random_road import RandomRoad
-from motovert.excitation.samples import Samples, _parse_float
+from motovert.excitation.samples import Samples, parse_float
 from motovert.excitation.shapes import CosineBump, Ramp, Sine, Step, Sweep
 
 # --------------------------------------------------------------------------- factory
-_CLASSES = (Step, Ramp, CosineBump, Sine, Sweep, Samples)
+PROFILE_CLASSES = (Step, Ramp, CosineBump, Sine, Sweep, Samples)
 
 # kind -> (builder, required keywords, optional keywords)
 _SPECS = {
@@ -33,7 +33,7 @@ PROFILE_KINDS = tuple(_SPECS)
 def _number(value):
     """A string from the command line as a float if it reads as one; anything else as is."""
     if isinstance(value, str):
-        parsed = _parse_float(value.strip())
+        parsed = parse_float(value.strip())
         return value if parsed is None else parsed
     return value
 

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from motovert.errors import InputError
-from motovert.excitation.profile import Profile, _positive, _real
-from motovert.excitation.spec import _CLASSES
+from motovert.excitation.profile import Profile, positive_value, real_value
+from motovert.excitation.spec import PROFILE_CLASSES
 
 
 # --------------------------------------------------------------------------- wheels
@@ -92,15 +92,15 @@ def wheel_inputs(profile, t, speed, wheelbase):
     """
     if not isinstance(profile, Profile):
         raise InputError(f"profile must be a road profile (one of "
-                         f"{', '.join(c.__name__ for c in _CLASSES)}), got {profile!r}")
-    speed = _real(speed, "V", "m/s", "forward speed")
+                         f"{', '.join(c.__name__ for c in PROFILE_CLASSES)}), got {profile!r}")
+    speed = real_value(speed, "V", "m/s", "forward speed")
     if speed == 0:
         raise InputError("forward speed V must be > 0 [m/s], got 0.0: the road input of a "
                          "standing bike is undefined (it does not travel along the road)")
     if speed < 0:
         raise InputError(f"forward speed V must be > 0 [m/s], got {speed}: the bike rides "
                          "forwards, front wheel first")
-    wheelbase = _positive(wheelbase, "p", "m", "wheelbase")
+    wheelbase = positive_value(wheelbase, "p", "m", "wheelbase")
     t = _times(t)
     x_front = speed * t
     x_rear = x_front - wheelbase
