@@ -121,7 +121,7 @@ class ModalResult:
     __str__ = table
 
     def plot(self, ax=None):
-        """Bar chart of the mode shapes; returns the matplotlib Axes."""
+        """Bar chart of the mode shapes; returns the matplotlib Figure (``ax``: draw there)."""
         from motovert.plotting import mode_shape_plot
 
         return mode_shape_plot(self, ax=ax)

@@ -1,6 +1,29 @@
 """Shared axis styling of the frequency plots: light, readable, quick to draw."""
 
-__all__ = ["frequency_log_axes"]
+import math
+
+__all__ = ["frequency_log_axes", "log_label"]
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075"
+                             "\u2076\u2077\u2078\u2079")
+
+
+def log_label(value, _pos=None):
+    """A decade of a log axis as plain text: ``0.01`` ... ``1000``, else ``10⁻⁵``, ``10⁶``.
+
+    Plain text with Unicode superscripts, not mathtext (``$10^{-5}$``): laying out
+    mathtext for every log tick label was about a quarter of a report figure's time.
+    Values between decades get no label (they are minor ticks).
+    """
+    if not value > 0 or not math.isfinite(value):
+        return ""
+    exponent = math.log10(value)
+    if abs(exponent - round(exponent)) > 1e-9:
+        return ""
+    exponent = round(exponent)
+    if -2 <= exponent <= 3:
+        return f"{10.0 ** exponent:g}"
+    return "10" + str(exponent).translate(_SUPERSCRIPT)
 
 
 def frequency_log_axes(ax, log_y=True):
@@ -8,16 +31,63 @@ def frequency_log_axes(ax, log_y=True):
 
     A log axis with all eight minor ticks per decade (and their labels on short
     ranges) is what made the report slow to draw; two per decade are enough to read
-    a frequency, and the y axis keeps its decades only.
+    a frequency, and the y axis keeps its decades only, labelled by :func:`log_label`.
     """
     import matplotlib.ticker as mt
 
     ax.set_xscale("log")
-    ax.xaxis.set_major_formatter(mt.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_major_formatter(mt.FuncFormatter(log_label))
     ax.xaxis.set_minor_locator(mt.LogLocator(subs=(2.0, 5.0)))
     ax.xaxis.set_minor_formatter(mt.NullFormatter())
     if log_y:
         ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(mt.FuncFormatter(log_label))
         ax.yaxis.set_minor_locator(mt.NullLocator())
     ax.grid(True, which="major", lw=0.4)
     ax.grid(True, which="minor", axis="x", lw=0.2, color="0.85")
+
+
+def panel_axes(ax, count, figsize, *, sharex=False, cols=1):
+    """The Axes of a figure of ``count`` panels: new ones, or those the caller gives.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, sequence of Axes or None
+        None: a new Figure of ``figsize`` with ``count`` panels in ``cols`` columns
+        (``sharex``: one shared x axis).  Otherwise at least ``count`` Axes to draw
+        into (a single Axes when ``count`` is 1); their figure keeps its own layout.
+    count : int
+    figsize : (float, float)
+        Inches, for a new Figure.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, list of Axes)
+        The figure and the Axes (``count`` of them first; any further given or grid
+        Axes after).  The caller lays out a new figure (``ax`` None) itself.
+
+    Raises
+    ------
+    InputError
+        If fewer than ``count`` Axes are given, or they are on different figures.
+    """
+    import numpy as np
+
+    from motovert.errors import InputError
+
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure(figsize=figsize)
+        rows = max(math.ceil(count / cols), 1)
+        grid = fig.subplots(rows, cols, sharex=sharex, squeeze=False)
+        return fig, list(np.ravel(grid))
+    axes = [ax] if hasattr(ax, "figure") and not isinstance(ax, (list, tuple, np.ndarray)) \
+        else list(np.ravel(np.asarray(ax, dtype=object)))
+    if len(axes) < count:
+        raise InputError(f"ax: this figure draws {count} panel(s) and needs that many Axes, "
+                         f"got {len(axes)}")
+    figures = {id(a.figure) for a in axes}
+    if len(figures) != 1:
+        raise InputError("ax: the Axes given must all belong to one Figure")
+    return axes[0].figure, axes

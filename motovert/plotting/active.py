@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from motovert.plotting._axes import frequency_log_axes
+from motovert.plotting._axes import frequency_log_axes, panel_axes
 
 __all__ = ["comparison_plot", "transmissibility_plot", "rms_plot", "bump_plot", "pole_plot"]
 
@@ -11,19 +11,18 @@ _ACTIVE = {"color": "C0", "ls": "-", "label": "active"}
 
 
 def _axes(ax, figsize=(6, 3.5)):
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=figsize)
-    return ax
+    return panel_axes(ax, 1, figsize)[1][0]
 
 
 def transmissibility_plot(result, output="acc_s", ax=None):
-    """Gain ``abs(H)`` from the road to ``output``, passive and active (log axes); the Axes."""
+    """Gain ``abs(H)`` from the road to ``output``, passive and active (log axes).
+
+    ``ax``: the Axes to draw into (default a new Figure's); returns its Figure.
+    """
     ax = _axes(ax)
     if result.passive_tr is None:
         ax.set_title(f"{output}: not analysed")
-        return ax
+        return ax.figure
     f = result.passive_tr.freq_hz
     inp = result.passive_tr.input_labels[0]
     ax.loglog(f, np.abs(result.passive_tr.get(output, inp)), **_PASSIVE)
@@ -33,16 +32,19 @@ def transmissibility_plot(result, output="acc_s", ax=None):
     ax.set_ylabel(f"|{output} / {inp}| [{result.passive_tr.unit(output, inp)}]")
     ax.set_title(f"transmissibility: {output}")
     ax.legend(fontsize="small")
-    return ax
+    return ax.figure
 
 
 def rms_plot(result, ax=None):
-    """Ride RMS of the active vehicle relative to the passive one (bars, passive = 1)."""
+    """Ride RMS of the active vehicle relative to the passive one (bars, passive = 1).
+
+    ``ax``: the Axes to draw into (default a new Figure's); returns its Figure.
+    """
     ax = _axes(ax)
     p, a = result.rms("passive"), result.rms("active")
     if p is None or a is None:
         ax.set_title("ride RMS: not analysed")
-        return ax
+        return ax.figure
     keys = [k for k in result.ride_outputs() if p[k] > 0]
     ratios = [a[k] / p[k] for k in keys]
     ax.bar(np.arange(len(keys)), ratios, color="C0")
@@ -51,15 +53,18 @@ def rms_plot(result, ax=None):
     ax.set_ylabel("active / passive RMS [-]")
     ax.set_title(f"ride RMS on ISO class {result.road.get('road_class')}, "
                  f"{result.road.get('speed_m_s'):g} m/s")
-    return ax
+    return ax.figure
 
 
 def bump_plot(result, output="acc_s", ax=None):
-    """Bump response of ``output``, passive and active, against time; returns the Axes."""
+    """Bump response of ``output``, passive and active, against time.
+
+    ``ax``: the Axes to draw into (default a new Figure's); returns its Figure.
+    """
     ax = _axes(ax)
     if result.bump is None:
         ax.set_title("bump: not simulated")
-        return ax
+        return ax.figure
     t = result.bump["t"]
     ax.plot(t, result.bump["passive"][output], **_PASSIVE)
     ax.plot(t, result.bump["active"][output], **_ACTIVE)
@@ -67,11 +72,14 @@ def bump_plot(result, output="acc_s", ax=None):
     ax.set_ylabel(output)
     ax.set_title(f"cosine bump: {output}")
     ax.legend(fontsize="small")
-    return ax
+    return ax.figure
 
 
 def pole_plot(result, ax=None):
-    """Closed-loop poles in the complex plane [rad/s]; returns the Axes."""
+    """Closed-loop poles in the complex plane [rad/s].
+
+    ``ax``: the Axes to draw into (default a new Figure's); returns its Figure.
+    """
     ax = _axes(ax, (4, 4))
     from motovert.plotting.modal import s_plane_grid
 
@@ -83,7 +91,7 @@ def pole_plot(result, ax=None):
     ax.set_xlabel("Re [rad/s]")
     ax.set_ylabel("Im [rad/s]")
     ax.set_title("closed-loop poles" + (" (UNSTABLE)" if result.stable is False else ""))
-    return ax
+    return ax.figure
 
 
 def _available(result, output):
@@ -94,7 +102,7 @@ def _available(result, output):
     return tr.output_labels[0]
 
 
-def comparison_plot(result, output="acc_s", fig=None):
+def comparison_plot(result, output="acc_s", fig=None, *, ax=None):
     """Four panels: transmissibility, RMS ratios, bump response, closed-loop poles.
 
     Parameters
@@ -104,21 +112,26 @@ def comparison_plot(result, output="acc_s", fig=None):
         Output shown in the transmissibility and bump panels (if the comparison lacks
     it, e.g. the half car's accelerations, its first output).
     fig : matplotlib.figure.Figure, optional
+        Figure to draw into (laid out here); a new one by default.
+    ax : sequence of 4 matplotlib.axes.Axes, optional
+        Axes to draw the four panels into (their figure keeps its layout), instead
+        of ``fig``.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    if fig is None:
-        fig = plt.figure(figsize=(11, 7.5))
-    axes = fig.subplots(2, 2)
+    own_layout = ax is None
+    if fig is not None:
+        ax = fig.subplots(2, 2)
+    fig, axes = panel_axes(ax, 4, (11, 7.5), cols=2)
     output = _available(result, output)
-    transmissibility_plot(result, output, ax=axes[0, 0])
-    rms_plot(result, ax=axes[0, 1])
-    bump_plot(result, output, ax=axes[1, 0])
-    pole_plot(result, ax=axes[1, 1])
+    transmissibility_plot(result, output, ax=axes[0])
+    rms_plot(result, ax=axes[1])
+    bump_plot(result, output, ax=axes[2])
+    pole_plot(result, ax=axes[3])
+    if not own_layout:
+        return fig
     fig.suptitle(f"{result.controller} on {result.model} ({result.params})")
     # Fixed margins: tight_layout would draw every log axis once more (slow, see the report).
     fig.subplots_adjust(left=0.08, right=0.97, top=0.92, bottom=0.14, wspace=0.28, hspace=0.5)

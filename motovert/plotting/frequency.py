@@ -3,7 +3,7 @@
 import numpy as np
 
 from motovert.errors import InputError
-from motovert.plotting._axes import frequency_log_axes
+from motovert.plotting._axes import frequency_log_axes, panel_axes
 
 __all__ = ["bode_plot", "wrap_degrees"]
 
@@ -40,7 +40,7 @@ def _break_wraps(f, deg):
 
 
 def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_phase=True,
-              max_points=None, fig=None):
+              max_points=None, ax=None, fig=None):
     """Bode plot of several outputs on one figure, frequency in Hz.
 
     Gains with the same unit (e.g. ``m / m`` for bounce and travel, ``N / m`` for tyre
@@ -64,8 +64,11 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
     max_points : int, optional
         Draw at most about this many frequencies per line (evenly spaced on the grid,
         the peak of each gain always kept); default all.
+    ax : sequence of matplotlib.axes.Axes, optional
+        Axes to draw into, one per panel (the magnitude panels, one per unit of gain,
+        then the phase panel); their figure keeps its layout.  A new Figure by default.
     fig : matplotlib.figure.Figure, optional
-        Figure to draw into (cleared); a new one by default.
+        Figure to draw into (cleared), instead of ``ax``.
 
     Returns
     -------
@@ -80,8 +83,6 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
     >>> [ax.get_ylabel() for ax in fig.axes][-1]
     'phase [deg]'
     """
-    import matplotlib.pyplot as plt
-
     if result.complex.ndim != 3:
         raise InputError("bode_plot needs one parameter set, got a batch of shape "
                          f"{result.complex.shape[:-3]}")
@@ -97,13 +98,15 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
         groups.setdefault(result.unit(o, i), []).append((o, i))
     rows = len(groups) + (1 if phase else 0)
     height = 2.0 * rows + 0.9
-    if fig is None:
-        fig = plt.figure(figsize=(9, height))
-    else:
+    own_layout = ax is None
+    if fig is not None:  # the older way of giving the figure: it is cleared and laid out
         fig.clear()
-    fig.subplots_adjust(left=0.1, right=0.72, top=1 - 0.45 / height, bottom=0.55 / height,
-                        hspace=0.12)
-    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+        ax = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = panel_axes(ax, rows, (9, height), sharex=True)
+    axes = axes[:rows]
+    if own_layout:
+        fig.subplots_adjust(left=0.1, right=0.72, top=1 - 0.45 / height,
+                            bottom=0.55 / height, hspace=0.12)
     f = result.freq_hz
     peaks = [int(np.argmax(np.abs(result.get(o, i)))) for o, i in pairs_all]
     idx = _thin(f.size, max_points, peaks)

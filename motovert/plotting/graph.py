@@ -3,6 +3,8 @@
 import math
 from collections import defaultdict
 
+from motovert.plotting._axes import panel_axes
+
 __all__ = ["graph_plot", "circular_layout"]
 
 _COLOURS = {"mass": "tab:blue", "body": "tab:blue", "rigid_arm": "tab:gray",
@@ -29,17 +31,16 @@ def graph_plot(graph, positions=None, tree=None, ax=None):
     tree : Tree, optional
         Marks the branches (solid) and chords (dashed); default ``graph.tree()``.
     ax : matplotlib.axes.Axes, optional
+        The Axes to draw into (default a new Figure's).
 
     Returns
     -------
-    matplotlib.axes.Axes
+    matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     from matplotlib.patches import FancyArrowPatch
 
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 6))
+    fig, (ax, *_) = panel_axes(ax, 1, (8, 6))
     positions = positions or circular_layout(graph)
     tree = tree or graph.tree()
     branches = set(tree.branch_names)
@@ -79,4 +80,4 @@ def graph_plot(graph, positions=None, tree=None, ax=None):
     ax.set_aspect("equal")
     ax.axis("off")
     ax.set_title(f"linear graph of {graph.name or 'the system'}")
-    return ax
+    return fig

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 
+from motovert.plotting._axes import panel_axes
+
 __all__ = ["mode_shape_plot", "vehicle_geometry", "mode_shape_vehicle_plot", "pole_map_plot",
            "s_plane_grid"]
 
@@ -20,15 +22,13 @@ def mode_shape_plot(result, ax=None):
     ----------
     result : ModalResult
     ax : matplotlib.axes.Axes, optional
+        The Axes to draw into (default a new Figure's).
 
     Returns
     -------
-    matplotlib.axes.Axes
+    matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 3.5))
+    fig, (ax, *_) = panel_axes(ax, 1, (7, 3.5))
     coords = result.coordinates
     width = 0.8 / max(len(result.modes), 1)
     x = np.arange(len(coords))
@@ -40,7 +40,7 @@ def mode_shape_plot(result, ax=None):
     ax.set_ylabel("normalised shape [-]")
     ax.set_title(f"mode shapes: {result.model} ({result.params})")
     ax.legend(fontsize="small")
-    return ax
+    return fig
 
 
 def vehicle_geometry(model, params=None):
@@ -116,7 +116,7 @@ def _draw_vehicle(ax, geometry, shape, scale, **style):
     return lo, hi
 
 
-def mode_shape_vehicle_plot(result, geometry, fig=None):
+def mode_shape_vehicle_plot(result, geometry, fig=None, *, ax=None):
     """Each mode drawn on the vehicle in side view: undeformed (grey) and deformed.
 
     Parameters
@@ -125,6 +125,10 @@ def mode_shape_vehicle_plot(result, geometry, fig=None):
     geometry : dict
         From :func:`vehicle_geometry`.
     fig : matplotlib.figure.Figure, optional
+        Figure to draw into (cleared, laid out here); a new one by default.
+    ax : sequence of matplotlib.axes.Axes, optional
+        Axes to draw into, one per mode (their figure keeps its layout), instead of
+        ``fig``.
 
     Returns
     -------
@@ -132,18 +136,17 @@ def mode_shape_vehicle_plot(result, geometry, fig=None):
         One Axes per mode; the deformed body line's y data are the body height plus the
         scaled displacement ``z + x theta`` at its two ends.
     """
-    import matplotlib.pyplot as plt
-
     n = len(result.modes)
-    cols = min(n, 2)
-    rows = math.ceil(n / cols)
-    if fig is None:
-        fig = plt.figure(figsize=(9, 2.3 * rows + 0.5))
-    else:
+    cols = max(min(n, 2), 1)
+    rows = max(math.ceil(n / cols), 1)
+    own_layout = ax is None
+    if fig is not None:
         fig.clear()
-    fig.subplots_adjust(left=0.02, right=0.98, top=1 - 0.5 / (2.3 * rows + 0.5), bottom=0.03,
-                        wspace=0.05, hspace=0.35)
-    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False).ravel())
+        ax = fig.subplots(rows, cols, squeeze=False)
+    fig, axes = panel_axes(ax, n, (9, 2.3 * rows + 0.5), cols=cols)
+    if own_layout:
+        fig.subplots_adjust(left=0.02, right=0.98, top=1 - 0.5 / (2.3 * rows + 0.5),
+                            bottom=0.03, wspace=0.05, hspace=0.35)
     for ax, mode in zip(axes, result.modes, strict=False):
         shape = mode.shape
         reach = [abs(shape.get(c, 0.0)) for _, c in geometry["wheels"] if c]
@@ -162,8 +165,10 @@ def mode_shape_vehicle_plot(result, geometry, fig=None):
         ax.axis("off")
         ax.set_title(f"{mode.name}: {mode.natural_frequency_hz:.2f} Hz, "
                      f"\N{GREEK SMALL LETTER ZETA} = {mode.damping_ratio:.2f}", fontsize="medium")
-    for ax in axes[n:]:
-        ax.axis("off")
+    for spare in axes[n:]:
+        spare.axis("off")
+    if not own_layout:
+        return fig
     fig.suptitle(f"mode shapes of {result.model} ({result.params}), side view, front to the "
                  "right; grey dashed: static", fontsize="medium")
     return fig
@@ -209,12 +214,10 @@ def pole_map_plot(result, ax=None):
         Each mode's poles are one line of markers labelled by the mode, x the real and y
         the imaginary part [rad/s].
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        fig = plt.figure(figsize=(8, 4.6))
+    own_layout = ax is None
+    fig, (ax, *_) = panel_axes(ax, 1, (8, 4.6))
+    if own_layout:
         fig.subplots_adjust(left=0.1, right=0.58, top=0.92, bottom=0.12)
-        ax = fig.add_subplot()
     poles = [np.asarray(m.eigenvalues, dtype=complex) for m in result.modes]
     s_plane_grid(ax, np.concatenate(poles))
     for k, (mode, p) in enumerate(zip(result.modes, poles, strict=True)):
@@ -228,4 +231,4 @@ def pole_map_plot(result, ax=None):
     ax.set_title(f"poles of {result.model} ({result.params})")
     ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0)
-    return ax.figure
+    return fig

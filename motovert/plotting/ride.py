@@ -3,13 +3,13 @@
 import numpy as np
 
 from motovert.errors import InputError
-from motovert.plotting._axes import frequency_log_axes
+from motovert.plotting._axes import frequency_log_axes, panel_axes
 
 __all__ = ["psd_plot", "sweep_plot"]
 
 
 def psd_plot(result, outputs=None, *, band_hz=None, road=False, weighting=False,
-             max_points=None, fig=None):
+             max_points=None, ax=None, fig=None):
     """One-sided PSDs of the outputs of a spectral :class:`motovert.ride.RideResult`.
 
     Outputs with the same unit share a log-log axes; each line is labelled
@@ -31,7 +31,11 @@ def psd_plot(result, outputs=None, *, band_hz=None, road=False, weighting=False,
         acceleration panel (m/s^2).
     max_points : int, optional
         Draw at most about this many frequencies per line (default all).
+    ax : sequence of matplotlib.axes.Axes, optional
+        Axes to draw into, one per unit of the outputs (their figure keeps its layout);
+        a new Figure by default.
     fig : matplotlib.figure.Figure, optional
+        Figure to draw into (cleared), instead of ``ax``.
 
     Returns
     -------
@@ -45,8 +49,6 @@ def psd_plot(result, outputs=None, *, band_hz=None, road=False, weighting=False,
     >>> len(fig.axes)
     2
     """
-    import matplotlib.pyplot as plt
-
     from motovert.comfort import weighting_magnitude
     from motovert.road import temporal_psd
 
@@ -64,13 +66,15 @@ def psd_plot(result, outputs=None, *, band_hz=None, road=False, weighting=False,
         unit = "m/s^2" if o == "weighted_acc_wk" else result.units.get(o, "")
         groups.setdefault(unit, []).append(o)
     height = 2.2 * len(groups) + 0.9
-    if fig is None:
-        fig = plt.figure(figsize=(10, height))
-    else:
+    own_layout = ax is None
+    if fig is not None:  # the older way of giving the figure: it is cleared and laid out
         fig.clear()
-    fig.subplots_adjust(left=0.09, right=0.6 if weighting else 0.66, top=1 - 0.45 / height,
-                        bottom=0.55 / height, hspace=0.12)
-    axes = fig.subplots(len(groups), 1, sharex=True, squeeze=False)[:, 0]
+        ax = fig.subplots(len(groups), 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = panel_axes(ax, len(groups), (10, height), sharex=True)
+    axes = axes[:len(groups)]
+    if own_layout:
+        fig.subplots_adjust(left=0.09, right=0.6 if weighting else 0.66,
+                            top=1 - 0.45 / height, bottom=0.55 / height, hspace=0.12)
     f = result.freq_hz
     keep = np.ones(f.size, bool) if band_hz is None else (f >= band_hz[0]) & (f <= band_hz[1])
     sel = np.flatnonzero(keep)
@@ -146,11 +150,8 @@ def sweep_plot(result, metric="weighted_acc_wk", *, ax=None):
     >>> [line.get_label() for line in fig.axes[0].lines]
     ['class A', 'class B']
     """
-    import matplotlib.pyplot as plt
-
     values, label = _metric(result, metric)
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+    fig, (ax, *_) = panel_axes(ax, 1, (7, 4))
     for j in range(result.gd_n0.size):
         name = result.road_classes[j]
         ax.plot(result.speeds, values[:, j],
@@ -161,4 +162,4 @@ def sweep_plot(result, metric="weighted_acc_wk", *, ax=None):
     ax.set_title(f"{result.model}: {metric} over speed and road")
     ax.grid(True, which="major", lw=0.4)
     ax.legend(fontsize="small")
-    return ax.figure
+    return fig

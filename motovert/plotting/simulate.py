@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from motovert.plotting._axes import panel_axes
+
 __all__ = ["simulation_plot", "PANELS"]
 
 #: The panels drawn, in order: (title, y label, scale, candidate output groups).  The
@@ -33,7 +35,7 @@ def _group(result, groups):
     return ()
 
 
-def simulation_plot(result, fig=None, *, compare=None):
+def simulation_plot(result, fig=None, *, compare=None, ax=None):
     """Suspension forces [N], pitch angle [deg] and front/rear displacements [mm] vs time.
 
     What the paper's Figures 4-6 draw, for any model: a panel is skipped where the
@@ -45,11 +47,14 @@ def simulation_plot(result, fig=None, *, compare=None):
     ----------
     result : SimulationResult
     fig : matplotlib.figure.Figure, optional
-        Figure to draw into (cleared first); a new one by default.
+        Figure to draw into (cleared first, laid out here); a new one by default.
     compare : SimulationResult, optional
         A second run of the same model (e.g. the linear one beside a nonlinear
         ``result``) drawn dashed in the same colours, labelled ``"<name> (linear)"`` or
         ``"(nonlinear)"``; ``result``'s lines come first in each Axes.
+    ax : sequence of matplotlib.axes.Axes, optional
+        Axes to draw into, one per panel drawn (their figure keeps its layout and
+        title), instead of ``fig``.
 
     Returns
     -------
@@ -57,8 +62,6 @@ def simulation_plot(result, fig=None, *, compare=None):
         One Axes per panel; each line's y data is the output times the panel's scale
         (1 for N, 180/pi for rad -> deg, 1e3 for m -> mm).
     """
-    import matplotlib.pyplot as plt
-
     panels = []
     for title, ylabel, scale, groups in PANELS:
         names = _group(result, groups)
@@ -66,11 +69,13 @@ def simulation_plot(result, fig=None, *, compare=None):
             if title == "pitch angle" and names != ("theta",):
                 title, ylabel, scale = "tyre load", "force [N]", 1.0
             panels.append((title, ylabel, scale, names))
-    if fig is None:
-        fig = plt.figure(figsize=(8, 2.4 * max(len(panels), 1) + 0.6))
-    else:
+    count = max(len(panels), 1)
+    own_layout = ax is None
+    if fig is not None:
         fig.clear()
-    axes = fig.subplots(max(len(panels), 1), 1, sharex=True, squeeze=False)[:, 0]
+        ax = fig.subplots(count, 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = panel_axes(ax, count, (8, 2.4 * count + 0.6), sharex=True)
+    axes = axes[:count]
     kind = "nonlinear" if result.nonlinear else "linear"
     what = "absolute" if result.absolute else "deviation from static equilibrium"
     for ax, (title, ylabel, scale, names) in zip(axes, panels, strict=False):
@@ -102,8 +107,12 @@ def simulation_plot(result, fig=None, *, compare=None):
     road = result.road.get("kind", "")
     kinds = f"{kind} (solid) and {'nonlinear' if compare.nonlinear else 'linear'} (dashed)" \
         if compare is not None else kind
-    fig.suptitle(f"{result.model} ({result.params}): {kinds}, {road} road at "
-                 f"{result.speed:g} m/s ({what})", fontsize="medium")
+    title = (f"{result.model} ({result.params}): {kinds}, {road} road at "
+             f"{result.speed:g} m/s ({what})")
+    if not own_layout:
+        axes[0].set_title(f"{title}\n{axes[0].get_title()}", fontsize="small")
+        return fig
+    fig.suptitle(title, fontsize="medium")
     height = fig.get_figheight()
     fig.subplots_adjust(left=0.1, right=0.97, top=1 - 0.55 / height, bottom=0.5 / height,
                         hspace=0.3)

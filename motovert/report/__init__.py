@@ -12,6 +12,7 @@ from pathlib import Path
 
 import motovert
 from motovert.report.html import escape, page
+from motovert.report.rendering import parallel_figures
 from motovert.report.sections import SECTIONS, Context
 from motovert.report.writer import check_target, dumps, write_outputs
 
@@ -41,20 +42,22 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
     rendered, data = [], {}
-    for i, (anchor, heading, build) in enumerate(SECTIONS):
-        if progress:
-            progress(i + 1, len(SECTIONS), heading)
-        html, numbers = build(ctx)
-        rendered.append((anchor, heading, html))
-        data[anchor] = numbers
-    summary = render_summary(ctx.summary)
-    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    meta = (f"model {model.name}, parameter set '{ctx.params.name}'; motovert "
-            f"{motovert.__version__}, {stamp}")
-    title = f"motovert report: {model.name} ({ctx.params.name})"
+    with parallel_figures() as figures:  # figures drawn on the other cores meanwhile
+        for i, (anchor, heading, build) in enumerate(SECTIONS):
+            if progress:
+                progress(i + 1, len(SECTIONS), heading)
+            html, numbers = build(ctx)
+            rendered.append((anchor, heading, html))
+            data[anchor] = numbers
+        summary = render_summary(ctx.summary)
+        stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+        meta = (f"model {model.name}, parameter set '{ctx.params.name}'; motovert "
+                f"{motovert.__version__}, {stamp}")
+        title = f"motovert report: {model.name} ({ctx.params.name})"
+        whole = figures.resolve(page(title, rendered, meta, summary))
     items = [{"section": a, "label": label, "html": text} for a, label, text in ctx.summary]
-    return page(title, rendered, meta, summary), {"model": model.name, "params": ctx.params.name,
-                                                  "summary": items, "sections": data}
+    return whole, {"model": model.name, "params": ctx.params.name, "summary": items,
+                  "sections": data}
 
 
 def render_summary(items):

@@ -4,9 +4,7 @@ Everything here is offline: figures are embedded PNGs, maths is presentation Mat
 (typeset by the browser itself, no script, no font or file fetched).
 """
 
-import base64
 import html
-import io
 import math
 
 __all__ = ["escape", "eng", "probability", "Column", "table", "figure", "page", "pre",
@@ -138,7 +136,9 @@ def figure(fig, caption, alt=None, dpi=96):
     """A matplotlib Figure embedded as a base64 PNG ``<figure>`` (then closed).
 
     The figure is saved as laid out by its plotting function (no
-    ``bbox_inches="tight"``, which redraws every log axis once more).
+    ``bbox_inches="tight"``, which redraws every log axis once more).  Inside
+    :func:`motovert.report.rendering.parallel_figures` the ``src`` is a placeholder
+    until the page is resolved (the figure is drawn by another process meanwhile).
 
     Parameters
     ----------
@@ -151,10 +151,10 @@ def figure(fig, caption, alt=None, dpi=96):
     """
     import matplotlib.pyplot as plt
 
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    from motovert.report.rendering import png_base64
+
+    data = png_base64(fig, dpi)  # inside build_report: drawn by a child process meanwhile
     plt.close(fig)
-    data = base64.b64encode(buf.getvalue()).decode("ascii")
     return (f'<figure><img alt="{escape(alt or caption)}" '
             f'src="data:image/png;base64,{data}"><figcaption>{escape(caption)}</figcaption>'
             "</figure>")

@@ -136,9 +136,9 @@ def graph(ctx):
 
     model = ctx.model
     tree = model.eom.tree
-    ax = graph_plot(model.graph, model.layout, tree=tree)
-    ax.figure.subplots_adjust(left=0.02, right=0.78, top=0.94, bottom=0.02)
-    html = figure(ax.figure, "the linear graph: solid edges are tree branches, dashed chords",
+    drawing = graph_plot(model.graph, model.layout, tree=tree)
+    drawing.subplots_adjust(left=0.02, right=0.78, top=0.94, bottom=0.02)
+    html = figure(drawing, "the linear graph: solid edges are tree branches, dashed chords",
                   alt=f"linear graph of {model.name} with {len(model.graph.edges)} edges")
     text = model.sketch
     art = text.split("::", 1)[1] if "::" in text else text
