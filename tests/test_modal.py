@@ -310,9 +310,10 @@ def test_mode_lookup_by_name():
         result.mode("yaw")
 
 
-def test_plot_returns_axes_whose_bars_are_the_shapes():
+def test_plot_returns_the_figure_whose_bars_are_the_shapes():
     result = modal_analysis("motorcycle", "sport")
-    ax = result.plot()
+    fig = result.plot()
+    (ax,) = fig.axes
     assert isinstance(ax, Axes)
     assert len(ax.containers) == len(result.modes)
     for mode, bars in zip(result.modes, ax.containers, strict=True):
@@ -325,8 +326,9 @@ def test_plot_returns_axes_whose_bars_are_the_shapes():
 def test_plot_draws_on_a_given_axes():
     import matplotlib.pyplot as plt
 
-    _, ax = plt.subplots()
-    assert modal_analysis("quarter_car", "sport").plot(ax=ax) is ax
+    fig, ax = plt.subplots()
+    assert modal_analysis("quarter_car", "sport").plot(ax=ax) is fig
+    assert len(ax.containers) == 2  # the quarter car's two modes drawn there
 
 
 # ------------------------------------------------------------------ naming by kinetic energy

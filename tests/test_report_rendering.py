@@ -1,0 +1,108 @@
+"""The report's figures drawn by child processes: the same PNG, every fallback, no leftovers.
+
+The reference for each PNG is the same figure drawn in this process by
+``matplotlib.figure.Figure.savefig`` (``encode_png``): a figure drawn by a forked child
+must be byte for byte that PNG, whichever way it was produced.
+"""
+
+import base64
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.artist import Artist
+
+from motovert.report import rendering
+from motovert.report.html import figure
+from motovert.report.rendering import FigureJobs, encode_png, parallel_figures, png_base64
+
+
+def _figure(seed):
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot(np.random.default_rng(seed).standard_normal(50))
+    ax.set_yscale("symlog")
+    return fig
+
+
+def test_children_draw_the_same_png_as_this_process():
+    expected = [encode_png(_figure(k), 60) for k in range(3)]
+    with parallel_figures(jobs=2) as jobs:
+        tokens = [png_base64(_figure(k), 60) for k in range(3)]
+        assert all(t.startswith("\x00motovert-figure-") for t in tokens)
+        assert len(jobs.pending) <= 2  # never more children than jobs at once
+        page = jobs.resolve("|".join(tokens))
+    assert page.split("|") == expected
+    assert base64.b64decode(expected[0]).startswith(b"\x89PNG")
+
+
+def test_html_figure_inside_and_outside_the_block_is_the_same_page():
+    outside = figure(_figure(1), "c")
+    with parallel_figures(jobs=2) as jobs:
+        inside = jobs.resolve(figure(_figure(1), "c"))
+    assert inside == outside
+
+
+class _FailsInChild(Artist):
+    """Draws nothing in the test process, raises in any other (a child)."""
+
+    def __init__(self):
+        super().__init__()
+        self.parent = os.getpid()
+
+    def draw(self, renderer):
+        if os.getpid() != self.parent:
+            raise RuntimeError("drawing failed in the child")
+
+
+def test_a_child_that_fails_is_redrawn_here():
+    fig = _figure(2)
+    fig.add_artist(_FailsInChild())
+    with parallel_figures(jobs=2) as jobs:
+        token = png_base64(fig, 60)
+        assert token in jobs.pending
+        data = jobs.resolve(token)
+    fig2 = _figure(2)
+    fig2.add_artist(_FailsInChild())
+    assert data == encode_png(fig2, 60)
+
+
+def test_no_fork_or_one_job_draws_here(monkeypatch):
+    expected = encode_png(_figure(3), 60)
+    with parallel_figures(jobs=1):
+        assert png_base64(_figure(3), 60) == expected
+    monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", "1")
+    with parallel_figures() as jobs:
+        assert jobs.jobs == 1 and png_base64(_figure(3), 60) == expected
+    monkeypatch.delenv("MOTOVERT_FIGURE_JOBS")
+
+    def refuse():
+        raise OSError("fork refused")
+
+    monkeypatch.setattr(rendering.os, "fork", refuse)
+    with parallel_figures(jobs=2):
+        assert png_base64(_figure(3), 60) == expected
+    assert png_base64(_figure(3), 60) == expected  # outside any block: drawn here
+
+
+def test_leaving_early_stops_the_children_and_removes_the_files():
+    with pytest.raises(KeyboardInterrupt), parallel_figures(jobs=2) as jobs:
+        png_base64(_figure(4), 60)
+        pids = [pid for pid, *_ in jobs.pending.values()]
+        folder = jobs._folder
+        raise KeyboardInterrupt
+    assert not os.path.exists(folder)
+    for pid in pids:  # reaped: no zombie left behind
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)
+    assert rendering._ACTIVE is None
+
+
+def test_a_hung_child_is_stopped_and_the_figure_drawn_here(monkeypatch):
+    monkeypatch.setattr(rendering, "CHILD_TIMEOUT_S", 0.0)
+    jobs = FigureJobs(2)
+    token = jobs.submit(_figure(5), 60)
+    try:
+        assert jobs.resolve(token) == encode_png(_figure(5), 60)
+    finally:
+        jobs.close()
