@@ -3,16 +3,20 @@
 Prints, best of ``--repeat`` (default 3), wall and CPU seconds of:
 
 * ``motovert report`` as a user runs it (a fresh interpreter: import, compute, render,
-  write), the number issue 12 asks to be <= 4 s wall on the 2-core development machine;
-* ``build_report`` in this process (imports done);
+  write), the number issue 12 asks to be <= 4 s wall on the 2-core development machine,
+  with its figures drawn by forked children (the default) and, as the baseline of the
+  same run, all in one process (``MOTOVERT_FIGURE_JOBS=1``).  CPU is split into the
+  report process's own (its critical path: what an idle 2-core machine waits for at
+  least) and its children's (the figures drawn meanwhile);
+* ``build_report`` in this process (imports done), figures drawn in this process;
 * the analyses alone (the same calls the sections make, no rendering): the floor
   the report cannot go below without faster analyses;
-* the report's figures drawn the new way (fixed layout, major grids, <= 300 points)
-  and the old way (``tight_layout``, ``savefig(bbox_inches="tight")``, minor grids on
-  every log axis, every point), from the same results.
+* the report's figures drawn the new way (fixed layout, major grids, <= 300 points,
+  plain tick labels) and the old way (``tight_layout``, ``savefig(bbox_inches="tight")``,
+  minor grids on every log axis, every point), from the same results.
 
 CPU time is reported beside wall time because the machine is shared: wall time
-under load says little, CPU time of this process is what the code costs.
+under load says little, CPU time is what the code costs.
 
 Run from the repository root: ``python benchmarks/report.py [--repeat N]``.
 """
@@ -42,17 +46,41 @@ def best(fn, repeat):
     return min(walls), min(cpus)
 
 
-def cli_run(out):
-    """Wall and CPU (children) seconds of ``python -m motovert.cli report`` in a fresh process."""
+_FRESH = """
+import resource, sys, time
+start = time.perf_counter()
+from motovert.report import write_report
+write_report(sys.argv[1], "motorcycle", "sport", force=True, progress=None)
+me = resource.getrusage(resource.RUSAGE_SELF)
+kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(time.perf_counter() - start, me.ru_utime + me.ru_stime, kids.ru_utime + kids.ru_stime)
+"""
+
+
+def cli_run(out, jobs=None):
+    """``motovert report`` in a fresh process: wall [s], its own CPU [s], its children's CPU.
+
+    Wall is the whole process (interpreter start included); the CPU figures are
+    measured inside it (``getrusage`` of itself and of the children it drew figures in).
+    """
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    before = os.times()
+    if jobs is not None:
+        env["MOTOVERT_FIGURE_JOBS"] = str(jobs)
     w = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "motovert.cli", "report", "--out", out, "--force"],
-                   check=True, env=env, capture_output=True)
-    after = os.times()
-    return (time.perf_counter() - w,
-            (after.children_user - before.children_user)
-            + (after.children_system - before.children_system))
+    done = subprocess.run([sys.executable, "-c", _FRESH, out], check=True, env=env,
+                          capture_output=True, text=True)
+    wall = time.perf_counter() - w
+    _, own, children = map(float, done.stdout.split())
+    return wall, own, children
+
+
+def best_cli(tmp, repeat):
+    """Best of ``repeat`` of both ways, interleaved so both see the same load."""
+    runs = {"parallel": [], "serial": []}
+    for i in range(repeat):
+        runs["parallel"].append(cli_run(str(Path(tmp) / f"p{i}")))
+        runs["serial"].append(cli_run(str(Path(tmp) / f"s{i}"), jobs=1))
+    return {k: tuple(min(r[j] for r in v) for j in range(3)) for k, v in runs.items()}
 
 
 def analyses():
@@ -82,6 +110,7 @@ def analyses():
 def figures(results, old):
     """Draw and encode the report's result figures, the new way or the old way."""
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import LogFormatterSciNotation
 
     from motovert.models import get_model
     from motovert.plotting.frequency import bode_plot
@@ -106,6 +135,8 @@ def figures(results, old):
         buf = io.BytesIO()
         if old:  # what the report did before: minor grids, tight layout, tight bbox
             for ax in fig.axes:
+                if ax.get_yscale() == "log":  # mathtext labels 10^k, as before
+                    ax.yaxis.set_major_formatter(LogFormatterSciNotation())
                 if ax.get_xscale() == "log" or ax.get_yscale() == "log":
                     ax.minorticks_on()
                     ax.grid(True, which="both", lw=0.3)
@@ -123,19 +154,31 @@ def main(argv=None):
     n = max(args.repeat, 1)
 
     with tempfile.TemporaryDirectory() as tmp:
-        cli = min((cli_run(str(Path(tmp) / f"r{i}")) for i in range(n)), key=lambda t: t[0])
+        cli = best_cli(tmp, n)
     from motovert.report import build_report
 
-    build_report("motorcycle", "sport")  # warm: imports, lambdified models, font cache
-    report = best(lambda: build_report("motorcycle", "sport"), n)
+    previous = os.environ.get("MOTOVERT_FIGURE_JOBS")
+    os.environ["MOTOVERT_FIGURE_JOBS"] = "1"  # in-process below: CPU of this process only
+    try:
+        build_report("motorcycle", "sport")  # warm: imports, lambdified models, font cache
+        report = best(lambda: build_report("motorcycle", "sport"), n)
+    finally:
+        if previous is None:
+            del os.environ["MOTOVERT_FIGURE_JOBS"]
+        else:
+            os.environ["MOTOVERT_FIGURE_JOBS"] = previous
     store = {}
     compute = best(lambda: store.update(analyses()), n)
     new = best(lambda: figures(store, old=False), n)
     old = best(lambda: figures(store, old=True), n)
 
+    par, ser = cli["parallel"], cli["serial"]
     print(f"motovert report, motorcycle (sport), best of {n}; wall / CPU [s]")
-    print(f"  motovert report (fresh process, cold) {cli[0]:7.2f} / {cli[1]:6.2f}   "
-          "goal <= 4 s wall")
+    print(f"  motovert report, fresh process, figures in children  {par[0]:6.2f} / "
+          f"{par[1]:5.2f} own + {par[2]:5.2f} children   goal <= 4 s wall")
+    print(f"  baseline: the same, every figure in the process      {ser[0]:6.2f} / "
+          f"{ser[1]:5.2f} own   ratio wall {par[0] / ser[0]:.2f}, critical-path CPU "
+          f"{par[1] / ser[1]:.2f}")
     print(f"  build_report (warm process)           {report[0]:7.2f} / {report[1]:6.2f}")
     print(f"  baseline: the analyses alone          {compute[0]:7.2f} / {compute[1]:6.2f}   "
           f"report / analyses = {report[1] / compute[1]:.2f}x CPU")
