@@ -106,3 +106,18 @@ def test_a_hung_child_is_stopped_and_the_figure_drawn_here(monkeypatch):
         assert jobs.resolve(token) == encode_png(_figure(5), 60)
     finally:
         jobs.close()
+
+
+def test_a_process_with_other_threads_is_not_forked():
+    import threading
+
+    release = threading.Event()
+    other = threading.Thread(target=release.wait)
+    other.start()
+    try:
+        with parallel_figures(jobs=2) as jobs:
+            assert png_base64(_figure(6), 60) == encode_png(_figure(6), 60)
+            assert not jobs.pending
+    finally:
+        release.set()
+        other.join()

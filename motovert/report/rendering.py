@@ -11,7 +11,8 @@ Fork copies the figure as it is (copy-on-write memory): nothing is pickled, any
 Figure a section builds can be drawn this way, and the PNG is the same bytes as one
 drawn in this process.  Where fork is missing (Windows), refused (process limits) or a
 child fails or hangs, the figure is drawn in this process instead: the page is the
-same either way, only slower.  ``MOTOVERT_FIGURE_JOBS=1`` (or 0) draws every figure in
+same either way, only slower.  A process running other threads (a notebook kernel)
+is never forked.  ``MOTOVERT_FIGURE_JOBS=1`` (or 0) draws every figure in
 this process; the default is one job per available core.
 """
 
@@ -23,6 +24,7 @@ import os
 import shutil
 import signal
 import tempfile
+import threading
 import time
 
 __all__ = ["png_base64", "parallel_figures", "FigureJobs", "encode_png"]
@@ -74,7 +76,9 @@ class FigureJobs:
 
     def submit(self, fig, dpi):
         """A placeholder for ``fig``'s PNG drawn by a child, or the PNG itself (base64)."""
-        if self.jobs < 2:
+        if self.jobs < 2 or threading.active_count() > 1:
+            # Fork only a single-threaded process: another thread (a notebook kernel's)
+            # may hold a lock the child would then wait on for ever.
             return encode_png(fig, dpi)
         while len(self.pending) >= self.jobs:
             self._finish(next(iter(self.pending)))
