@@ -36,10 +36,19 @@ CHILD_TIMEOUT_S = 120.0
 _ACTIVE = None  # the FigureJobs of the innermost parallel_figures(), if any
 
 
+#: zlib level of the PNGs: 3 compresses a report figure in half the time of the default
+#: 6, for files about 5 % larger.
+PNG_COMPRESS_LEVEL = 3
+
+
+def _draw(fig, file, dpi):
+    fig.savefig(file, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+
+
 def encode_png(fig, dpi):
     """``fig`` drawn as PNG, base64 text (in this process)."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    _draw(fig, buf, dpi)
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
@@ -96,7 +105,7 @@ class FigureJobs:
             try:
                 gc.disable()  # a collection would touch (and so copy) every page of the heap
                 with open(path, "wb") as f:
-                    fig.savefig(f, format="png", dpi=dpi)
+                    _draw(fig, f, dpi)
                 code = 0
             except BaseException:  # noqa: BLE001 - any failure: the parent draws it itself
                 pass
