@@ -31,7 +31,7 @@ SCHEMA = Schema("half_car", {
     "k_r": Spec("rear ride rate", "N/m"),
     "c_f": Spec("front damping", "N s/m", "nonnegative"),
     "c_r": Spec("rear damping", "N s/m", "nonnegative"),
-})
+}, corners={"front": ("k_f", "c_f"), "rear": ("k_r", "c_r")})
 
 SETS = {
     "sport": ({"m_s": 230.0, "I_y": 55.0, "a": 0.68, "b": 0.72, "k_f": 17778.0,

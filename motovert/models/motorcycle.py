@@ -63,7 +63,7 @@ SCHEMA = Schema("motorcycle", {
     "k_tr": Spec("rear tyre stiffness", "N/m"),
     "c_tf": Spec("front tyre damping", "N s/m", "nonnegative", 0.0),
     "c_tr": Spec("rear tyre damping", "N s/m", "nonnegative", 0.0),
-})
+}, corners={"front": ("k_sf", "c_sf"), "rear": ("k_sr", "c_sr")})
 
 PAPER_NOTES = """\
 Table A1 of the seed paper, exactly as printed: K3 rear suspension 55000, K4 front

@@ -44,7 +44,7 @@ SCHEMA = Schema("motorcycle_rider", {
     "c_r": Spec("seat-rider vertical damping", "N s/m", "nonnegative"),
     "l_r": Spec("distance of the seat point behind the bike's sprung centre of mass", "m",
                 "nonnegative"),
-})
+}, corners={**motorcycle.SCHEMA.corners, "seat": ("k_r", "c_r")})
 
 #: Static preloads: the motorcycle's four and the seat's.
 PRELOADS = [*motorcycle.PRELOADS, sp.Symbol("F_seat")]

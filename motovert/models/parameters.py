@@ -59,11 +59,17 @@ class Spec:
 
 
 class Schema(Mapping):
-    """The ordered parameter specs of one model, ``key -> Spec``."""
+    """The ordered parameter specs of one model, ``key -> Spec``.
 
-    def __init__(self, model, specs):
+    ``corners`` maps each suspension that may carry hardware (damper and spring curves,
+    bump stops: :mod:`motovert.suspension`) to the ``(spring key, damper key)`` it
+    replaces, e.g. ``{"front": ("k_sf", "c_sf")}``.
+    """
+
+    def __init__(self, model, specs, corners=None):
         self.model = model
         self._specs = dict(specs)
+        self.corners = dict(corners or {})
 
     def __getitem__(self, key):
         return self._specs[key]
@@ -88,6 +94,12 @@ class ParameterSet(Mapping):
         A label, e.g. ``"sport"``.
     notes : str, optional
         Where the values come from.
+    hardware : Hardware, optional
+        Damper and spring curves and bump stops (:mod:`motovert.suspension`); the
+        values then hold the linearisation of the keys they replace.
+    linearisation : str, optional
+        How those values linearise the hardware: ``"tangent"`` (default with hardware)
+        or ``"equivalent"`` (see :func:`motovert.suspension.equivalent_linearisation`).
 
     Raises
     ------
@@ -95,7 +107,8 @@ class ParameterSet(Mapping):
         Listing unknown or missing keys, or naming an out-of-range value.
     """
 
-    def __init__(self, schema, values, name="custom", notes=""):
+    def __init__(self, schema, values, name="custom", notes="", hardware=None,
+                 linearisation=None):
         if not isinstance(schema, Schema):
             raise ParameterError(f"a parameter set needs a Schema, got {type(schema).__name__}")
         if not isinstance(values, Mapping):
@@ -110,6 +123,10 @@ class ParameterSet(Mapping):
         if missing:
             raise ParameterError(f"missing {schema.model} parameter(s): {', '.join(missing)}")
         self.schema, self.name, self.notes = schema, name, notes
+        #: Suspension hardware (:class:`motovert.suspension.Hardware`), or None.
+        self.hardware = hardware or None
+        #: ``"tangent"`` or ``"equivalent"`` with hardware, else None.
+        self.linearisation = (linearisation or "tangent") if self.hardware else None
         self._values = {k: s.check(k, values.get(k, s.default)) for k, s in schema.items()}
 
     def __getitem__(self, key):
@@ -132,7 +149,8 @@ class ParameterSet(Mapping):
     def replace(self, **changes):
         """A new set with some values changed (validated again)."""
         return ParameterSet(self.schema, {**self._values, **changes}, name=f"{self.name}*",
-                            notes=self.notes)
+                            notes=self.notes, hardware=self.hardware,
+                            linearisation=self.linearisation)
 
     def to_dict(self):
         """Plain ``{key: value}`` in SI units."""
@@ -153,7 +171,8 @@ class ParameterSet(Mapping):
         lines.append(f"name = {_toml_string(self.name)}")
         for key, value, unit, desc in self.table():
             lines.append(f"{key} = {value!r}  # [{unit}] {desc}")
-        return "\n".join(lines) + "\n"
+        text = "\n".join(lines) + "\n"
+        return text if self.hardware is None else text + self.hardware.to_toml()
 
     def save(self, path):
         """Write :meth:`to_toml` to ``path`` atomically; return the path.
@@ -193,12 +212,21 @@ class ParameterSet(Mapping):
             name = Path(source).name
             notes = f"read from {source}" + ("" if origin is None else
                                              f" (a copy of set {origin!r})")
+        hardware = _hardware(schema, data, source)
         bad = [k for k, v in data.items() if isinstance(v, bool)
                or not isinstance(v, (int, float)) or not math.isfinite(v)]
         for key in bad:
             if key in schema:
                 schema[key].check(key, data[key])
-        return cls(schema, data, name=name, notes=notes)
+        if hardware:
+            tangents = hardware.tangents()
+            given = [f"{k} = {data[k]:g}" for k in tangents if isinstance(data.get(k), (int, float))
+                     and not isinstance(data.get(k), bool)]
+            data.update(tangents)
+            notes += ("; hardware curves linearised by their tangents at the static position: "
+                      + ", ".join(f"{k} = {v:.6g}" for k, v in tangents.items())
+                      + (f" (replacing the file's {', '.join(given)})" if given else ""))
+        return cls(schema, data, name=name, notes=notes, hardware=hardware)
 
     @classmethod
     def load(cls, schema, path):
@@ -216,3 +244,18 @@ class ParameterSet(Mapping):
         text = read_text_file(path, what="parameter file", max_bytes=PARAMETER_FILE_MAX_BYTES,
                               error=ParameterError)
         return cls.from_toml(schema, text, source=str(path))
+
+
+def _hardware(schema, data, source):
+    """Pop the hardware tables (``curves``, ``bump_stops``) from ``data`` and parse them."""
+    from motovert.suspension.hardware import TABLES, read_hardware
+
+    tables = {k: data.pop(k) for k in TABLES if k in data}
+    if not tables:
+        return None
+    if not schema.corners:
+        raise ParameterError(f"{source}: model {schema.model!r} has no suspension corners for "
+                             f"hardware tables ({', '.join(tables)})")
+    base = Path.cwd() if source == "<string>" else Path(source).parent
+    return read_hardware(tables, corners=schema.corners, model=schema.model, source=source,
+                         base=base)

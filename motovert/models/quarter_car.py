@@ -31,7 +31,7 @@ SCHEMA = Schema("quarter_car", {
     "c_s": Spec("suspension damping", "N s/m", "nonnegative"),
     "k_t": Spec("tyre stiffness", "N/m"),
     "c_t": Spec("tyre damping", "N s/m", "nonnegative", 0.0),
-})
+}, corners={"front": ("k_s", "c_s"), "rear": ("k_s", "c_s")})  # one suspension: either name
 
 SETS = {
     "sport": ({"m_s": 118.0, "m_u": 22.0, "k_s": 24000.0, "c_s": 1800.0, "k_t": 190000.0,

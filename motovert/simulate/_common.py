@@ -329,7 +329,8 @@ def road_summary(profile):
     return spec
 
 
-def build_result(s, outputs, static, lift, q, qd, *, nonlinear, absolute, info):
+def build_result(s, outputs, static, lift, q, qd, *, nonlinear, absolute, info,
+                 stop_contacts=()):
     """The :class:`SimulationResult` of a linear or nonlinear run set up as ``s``."""
     model = s.model
     inputs = {name: s.r[i] for i, name in enumerate(model.road_inputs)}
@@ -343,4 +344,5 @@ def build_result(s, outputs, static, lift, q, qd, *, nonlinear, absolute, info):
         model=model.name, params=s.pset.name, road=road_summary(s.road.profile),
         speed=s.road.speed, inputs=inputs, states=states, notes=list(s.notes),
         info={**info, "dt_requested": s.dt_requested,
-              "tires": [label for _, label, _ in tyre_edges(model)]})
+              "tires": [label for _, label, _ in tyre_edges(model)]},
+        stop_contacts=list(stop_contacts))

@@ -24,9 +24,11 @@ from scipy.integrate import solve_ivp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import ConvergenceError, InputError
-from motovert.graph import ForceDriver, LinearGraph, Tire, formulate
+from motovert.graph import ForceDriver, LinearGraph, formulate
 from motovert.graph.linear import lambdify_array
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
+from motovert.simulate._events import integrate_events
+from motovert.simulate._hardware import CornerForces, contact_intervals
 from motovert.simulate._integrate import FAST_METHODS, integrate
 from motovert.simulate.result import lift_off_intervals
 from motovert.simulate.roads import HermiteTable, RandomRoad
@@ -65,14 +67,17 @@ class NonlinearSystem:
     outputs_array: object
     jump_maps: object
     symbolic: dict
+    n_tyres: int = 0
+    corners: tuple = ()
 
 
 def _tyre_graph(model, symbols):
-    """A copy of the model's graph with each tyre replaced by a force driver."""
+    """A copy of the model's graph with each tyre (and hardware suspension) in ``symbols``
+    replaced by a force driver."""
     g0 = model.graph
     graph = LinearGraph(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
     for edge in g0.edges:
-        if isinstance(edge, Tire):
+        if edge.name in symbols:
             graph.add(ForceDriver(edge.name, edge.tail, edge.head, input=symbols[edge.name]))
         else:
             graph.add(edge)
@@ -80,8 +85,12 @@ def _tyre_graph(model, symbols):
 
 
 @lru_cache(maxsize=32)
-def nonlinear_system(model):
+def nonlinear_system(model, corners=()):
     """Lambdify the nonlinear equations of ``model`` once (cached per model).
+
+    ``corners`` names the suspension edges that carry hardware (curves, stops: see
+    :mod:`motovert.simulate._hardware`): each is cut out like a tyre, its force an
+    input ``H`` that follows the tyre loads in ``F``.
 
     Returns
     -------
@@ -92,17 +101,18 @@ def nonlinear_system(model):
     tyres = [e for e, _, _ in tyre_edges(model)]
     taken = {x.name for x in [*s.q, *s.inputs, *eom.parameters]}
     symbols = {}
-    for e in tyres:
-        name = f"{e.name}__load"
+    for e, suffix in [*((e, "load") for e in tyres), *((c, "force") for c in corners)]:
+        key = getattr(e, "name", e)
+        name = f"{key}__{suffix}"
         while name in taken:
             name += "_"
-        symbols[e.name] = name
-    if tyres:
+        symbols[key] = name
+    if symbols:
         star = formulate(_tyre_graph(model, symbols), tree=eom.tree.branch_names,
                          coordinate_order=model.coordinates).substitute(model.preloads)
     else:
         star = eom
-    F = [sp.Symbol(symbols[e.name]) for e in tyres]
+    F = [sp.Symbol(symbols[e.name]) for e in tyres] + [sp.Symbol(symbols[c]) for c in corners]
     u = list(s.force)
     p = list(eom.parameters)
     q, qd, r, rd = list(s.q), list(s.qd), list(s.road), list(s.road_vel)
@@ -113,11 +123,13 @@ def nonlinear_system(model):
         raise InputError(f"the nonlinear equations of {model.name!r} hold unknown symbol(s) "
                          f"{', '.join(sorted(x.name for x in extra))}")
     loads = [eom.through[e.name] for e in tyres]
-    # Outputs: a tyre's load is its (clipped) force F_i, everything else as the model says.
+    through = loads + [eom.through[c] for c in corners]
+    # Outputs: a tyre's load is its (clipped) force F_i, a hardware suspension's force its
+    # H_j, everything else as the model says.
     out_exprs = []
     for o in model.outputs.values():
         expr = sp.sympify(o.expr)
-        for load, f in zip(loads, F, strict=True):
+        for load, f in zip(through, F, strict=True):
             if sp.expand(expr - load) == 0:
                 expr = f
                 break
@@ -126,7 +138,7 @@ def nonlinear_system(model):
     fargs = [q, qd, r, rd, u, F, p]
     flat = [*q, *qd, *r, *rd, *u, *F, *p]
     jump = [forcing.jacobian(rd) if rd else None, forcing.jacobian(F) if F else None,
-            sp.Matrix(loads).jacobian(rd) if (F and rd) else None]
+            sp.Matrix(through).jacobian(rd) if (F and rd) else None]
     return NonlinearSystem(
         parameters=[x.name for x in p], n=len(q), n_road=len(r), n_force=len(u),
         tyre_names=[e.name for e in tyres],
@@ -141,27 +153,30 @@ def nonlinear_system(model):
         jump_maps=[None if m is None else lambdify_array(flat, m) for m in jump],
         symbolic={"q": q, "qd": qd, "r": r, "rd": rd, "u": u, "F": F, "p": p,
                   "forcing": sp.ImmutableMatrix(forcing), "loads": tuple(loads)},
+        n_tyres=len(tyres), corners=tuple(corners),
     )
 
 
 @lru_cache(maxsize=16)
-def _bound_accelerations(model, pv, unilateral):
-    """q'' = M0^-1 f*(q, q', r, r', u, F(q, q', r, r')) of a constant-mass model, for one
+def _bound_accelerations(model, pv, unilateral, corners=()):
+    """q'' = M0^-1 f*(q, q', r, r', u, F(q, q', r, r'), H) of a constant-mass model, for one
     parameter set ``pv`` (a tuple in the order of ``parameters``): the parameter values,
     the (clipped) tyre loads and the inverse mass matrix folded into one lambdified
-    function ``acc(q, qd, r, rd, u) -> list`` (cse, math module: a few microseconds a call).
+    function ``acc(q, qd, r, rd, u, H) -> list`` (cse, math module: a few microseconds a
+    call); ``H`` are the forces of the hardware suspensions ``corners`` (empty without).
     """
-    sys = nonlinear_system(model)
+    sys = nonlinear_system(model, corners)
     sym = sys.symbolic
     # 17 significant digits: every float prints back to itself.
     values = {x: sp.Float(v, 17) for x, v in zip(sym["p"], pv, strict=True)}
     loads = [load.xreplace(values) for load in sym["loads"]]
     used = [sp.Max(load, 0) if unilateral else load for load in loads]
-    f = sym["forcing"].xreplace(values).xreplace(dict(zip(sym["F"], used, strict=True)))
+    f = sym["forcing"].xreplace(values).xreplace(dict(zip(sym["F"], used, strict=False)))
     inv = np.linalg.inv(np.asarray(sys.mass([0.0] * sys.n, list(pv)), dtype=float))
     acc = [sp.Add(*[sp.Float(inv[i, j], 17) * f[j] for j in range(sys.n) if inv[i, j] != 0.0])
            for i in range(sys.n)]
-    return sp.lambdify([sym["q"], sym["qd"], sym["r"], sym["rd"], sym["u"]], acc,
+    H = list(sym["F"][len(loads):])
+    return sp.lambdify([sym["q"], sym["qd"], sym["r"], sym["rd"], sym["u"], H], acc,
                        modules="math", cse=True)
 
 
@@ -169,14 +184,27 @@ def _clip(loads, unilateral):
     return [f if f > 0.0 else 0.0 for f in loads] if unilateral else loads
 
 
-def _equilibrium(sys, pv, r0, unilateral, K):
+def _load_function(sys, pv, unilateral, corner_forces=None):
+    """``F(q, q', r, r')``: the (clipped) tyre loads, then the hardware forces (if any)."""
+    tyres = sys.tyres
+    if corner_forces is None:
+        def loads(ql, qdl, rl, rdl):
+            return _clip(tyres(ql, qdl, rl, rdl, pv), unilateral)
+    else:
+        def loads(ql, qdl, rl, rdl):
+            return (_clip(tyres(ql, qdl, rl, rdl, pv), unilateral)
+                    + corner_forces(ql, qdl, rl, rdl))
+    return loads
+
+
+def _equilibrium(sys, pv, r0, loads_at, K):
     """Static equilibrium on the constant road r0: q with f*(q, 0, r0, 0, 0, F(q)) = 0."""
     q = np.zeros(sys.n)
     zeros, rl = [0.0] * sys.n, list(map(float, r0))
     rdl, ul = [0.0] * sys.n_road, [0.0] * sys.n_force
     for _ in range(100):
         ql = q.tolist()
-        F = _clip(sys.tyres(ql, zeros, rl, rdl, pv), unilateral)
+        F = loads_at(ql, zeros, rl, rdl)
         f = np.array(sys.forcing(ql, zeros, rl, rdl, ul, F, pv), dtype=float)
         step = np.linalg.solve(K, f)
         q = q + step
@@ -255,9 +283,13 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
                 refine=refine, max_memory=max_memory, max_step=max_step)
     max_step = s.dt if s.max_step is None else s.max_step
     model, num = s.model, s.numeric
-    sys = nonlinear_system(model)
+    hardware = s.pset.hardware
+    cf = CornerForces(model, hardware, s.values) if hardware else None
+    sys = nonlinear_system(model, () if cf is None else tuple(cf.edges))
     n = sys.n
     pv = [float(s.values[name]) for name in sys.parameters]
+    loads_at = _load_function(sys, pv, unilateral, cf)
+    curved = () if cf is None else tuple(c.damper is not None for c in cf.corners)
     M0 = np.asarray(sys.mass([0.0] * n, pv), dtype=float)
     Minv0 = np.linalg.inv(M0)
     funcs = s.force_funcs
@@ -274,7 +306,7 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     # -- initial state at t = 0-
     r_before = s.road.before(0.0)
     if s.x0 is None:
-        q0 = _equilibrium(sys, pv, r_before, unilateral, num.K)
+        q0 = _equilibrium(sys, pv, r_before, loads_at, num.K)
         qd0 = np.zeros(n)
     else:
         q0, qd0 = s.x0
@@ -287,15 +319,19 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
         if tj < t_end:
             jumps.setdefault(tj, np.zeros(s.road.offsets.size))[i] += dr
     if 0.0 in jumps:  # a jump at t = 0 acts on the initial state
-        y = _apply_jump(sys, y, jumps.pop(0.0), 0.0, s, pv, forces_at, unilateral)
+        y = _apply_jump(sys, y, jumps.pop(0.0), 0.0, s, pv, forces_at, unilateral, loads_at,
+                        curved)
     bounds = [0.0, *sorted(jumps), t_end]
     Y = np.empty((2 * n, t.size))
     R, RD = s.r.copy(), s.rd.copy()
     calls = 0
     fast = method in FAST_METHODS and not solver_loop
-    bound = _bound_accelerations(model, tuple(pv), bool(unilateral)) if (
+    bound = _bound_accelerations(model, tuple(pv), bool(unilateral), sys.corners) if (
         fast and sys.constant_mass) else None
     eps = 1e-9 * s.dt
+    n_events = 0 if cf is None else len(cf.events(None))
+    contact = [g(0.0, y) > 0.0 for _, _, g in cf.events(_exact(s.road))] if n_events else []
+    start_contact, crossings = list(contact), []
     for k in range(len(bounds) - 1):
         ta, tb = bounds[k], bounds[k + 1]
         last = k == len(bounds) - 2
@@ -317,9 +353,15 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
                                        np.column_stack([rd_lo, RD[:, inner], rd_hi])).at
             else:
                 road_at = _exact(s.road)
-            rhs = _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral, bound)
+            rhs = _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, loads_at, bound, cf)
             t_eval = np.unique(np.concatenate([t[sel], [tb]]))
-            if fast:
+            if n_events:
+                clamped = _clamped(road_at, lo, hi)
+                y_eval, nfev, hits = integrate_events(
+                    rhs, ta, tb, y, t_eval, [g for _, _, g in cf.events(clamped)], contact,
+                    method=method, rtol=rtol, atol=atol, max_step=max_step, fast=fast)
+                crossings += hits
+            elif fast:
                 y_eval, nfev = integrate(rhs, ta, tb, y, t_eval, method=method, rtol=rtol,
                                          atol=atol, max_step=max_step)
             else:
@@ -336,7 +378,8 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
         else:
             Y[:, sel] = y[:, None]
         if not last:
-            y = _apply_jump(sys, y, jumps[tb], tb, s, pv, forces_at, unilateral)
+            y = _apply_jump(sys, y, jumps[tb], tb, s, pv, forces_at, unilateral, loads_at,
+                            curved)
 
     # -- outputs on the grid
     q, qd = Y[:n], Y[n:]
@@ -347,13 +390,15 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     else:
         loads = np.zeros((0, t.size))
     used = np.maximum(loads, 0.0) if unilateral else loads
+    if cf is not None:
+        used = np.concatenate([used, cf.array(q, qd, R, RD)])
     f = sys.forcing_array(*cols, *used, *pcols)[..., 0]
     if sys.constant_mass:
         qdd = Minv0 @ f.T
     else:
         qdd = np.linalg.solve(sys.mass_array(*q, *pcols), f[..., None])[..., 0].T
     y_out = sys.outputs_array(*q, *qd, *qdd, *R, *RD, *s.u, *used, *pcols)[..., 0].T
-    y_rest = _rest_outputs(sys, pv, unilateral)
+    y_rest = _rest_outputs(sys, pv, loads_at)
     outputs = {name: y_out[i] - y_rest[i] for i, name in enumerate(model.output_names)}
 
     lift = []
@@ -363,11 +408,30 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     static = static_offsets(model, s.values, num)
     if absolute:
         outputs = {k: v + static[k] for k, v in outputs.items()}
+    contacts = [] if cf is None else _stop_contacts(cf, q, R, t, start_contact, crossings)
     return build_result(s, outputs, static, lift, q, qd, nonlinear=True, absolute=absolute,
                    info={"method": (f"scipy.integrate.ode ({FAST_METHODS[method]}, = {method})"
                                     if fast else f"scipy.integrate.solve_ivp ({method})"),
                          "nfev": calls,
-                         "unilateral": unilateral, "dt_limit": s.dt_limit})
+                         "unilateral": unilateral, "dt_limit": s.dt_limit,
+                         "hardware": None if cf is None else hardware.to_dict()},
+                   stop_contacts=contacts)
+
+
+def _clamped(road_at, lo, hi):
+    """The segment's road look-up for the stop events, clamped to the segment like the rhs."""
+    def at(t):
+        return road_at(lo if t < lo else (hi if t > hi else t))
+
+    return at
+
+
+def _stop_contacts(cf, q, R, t, start_contact, crossings):
+    """The stop contact intervals of a run (see :func:`contact_intervals`)."""
+    events = cf.events(None)
+    d = cf.compressions(q, R)
+    force = [cf.corners[j].stop.evaluate(d[j]) for j, _, _ in events]
+    return contact_intervals(cf, events, crossings, start_contact, t, force)
 
 
 def _exact(signals):
@@ -380,7 +444,7 @@ def _exact(signals):
     return at
 
 
-def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral, fast=None):
+def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, loads_at, fast=None, corner_forces=None):
     """The first-order right-hand side y' = [q', M(q)^-1 f*(q, q', r, r', u, F)].
 
     Pure Python floats on the hot path (a few microseconds a call): for a constant
@@ -388,7 +452,7 @@ def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral, fast=None):
     diagonal); a state-dependent one is solved by numpy at each call.
     """
     n = sys.n
-    tyres, forcing, mass = sys.tyres, sys.forcing, sys.mass
+    forcing, mass = sys.forcing, sys.mass
     inv_rows = Minv0.tolist()
     diagonal = bool(np.all(Minv0 == np.diag(np.diag(Minv0))))
     inv_diag = np.diag(Minv0).tolist()
@@ -404,12 +468,14 @@ def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral, fast=None):
             return [sum(a * b for a, b in zip(row, f, strict=True)) for row in inv_rows]
 
     if fast is not None:
+        corner = corner_forces if corner_forces is not None else (lambda *args: [])
+
         def rhs(t, yv):
             te = lo if t < lo else (hi if t > hi else t)
             rl, rdl = road_at(te)
             yl = yv.tolist()
-            qdl = yl[n:]
-            return qdl + fast(yl[:n], qdl, rl, rdl, forces_at(t))
+            ql, qdl = yl[:n], yl[n:]
+            return qdl + fast(ql, qdl, rl, rdl, forces_at(t), corner(ql, qdl, rl, rdl))
 
         return rhs
 
@@ -418,29 +484,31 @@ def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, unilateral, fast=None):
         rl, rdl = road_at(te)
         yl = yv.tolist()
         ql, qdl = yl[:n], yl[n:]
-        loads = tyres(ql, qdl, rl, rdl, pv)
-        if unilateral:
-            loads = [f if f > 0.0 else 0.0 for f in loads]
+        loads = loads_at(ql, qdl, rl, rdl)
         return qdl + accelerations(ql, forcing(ql, qdl, rl, rdl, forces_at(t), loads, pv))
 
     return rhs
 
 
-def _rest_outputs(sys, pv, unilateral):
+def _rest_outputs(sys, pv, loads_at):
     """The outputs at rest in the static equilibrium (q = 0, no input)."""
     n, nr, nf = sys.n, sys.n_road, sys.n_force
     zq, zr = [0.0] * n, [0.0] * nr
-    loads = _clip(sys.tyres(zq, zq, zr, zr, pv), unilateral)
+    loads = loads_at(zq, zq, zr, zr)
     args = [*zq, *zq, *zq, *zr, *zr, *([0.0] * nf), *loads, *pv]
     return sys.outputs_array(*args)[..., 0].ravel()
 
 
-def _apply_jump(sys, y, dr, t, s, pv, forces_at, unilateral):
-    """Cross a road jump dr [m] at time t: the dampers on the road give impulses."""
+def _apply_jump(sys, y, dr, t, s, pv, forces_at, unilateral, loads_at, curved=()):
+    """Cross a road jump dr [m] at time t: the dampers on the road give impulses.
+
+    ``curved`` flags the hardware suspensions whose damper is a curve: one on the road
+    (a half car's) has no defined impulse at an infinite rate and is refused.
+    """
     n = sys.n
     rv = s.road.before(t) if t > 0 else s.road.before(0.0)
     rd = np.zeros(sys.n_road)
-    loads = _clip(sys.tyres(y[:n].tolist(), y[n:].tolist(), list(rv), list(rd), pv), unilateral)
+    loads = loads_at(y[:n].tolist(), y[n:].tolist(), list(rv), list(rd))
     args = [*y, *rv, *rd, *forces_at(t), *loads, *pv]
     shapes = ((n, sys.n_road), (n, len(loads)), (len(loads), sys.n_road))
     direct, per_tyre, damping = (np.zeros(shape) if m is None else
@@ -449,8 +517,14 @@ def _apply_jump(sys, y, dr, t, s, pv, forces_at, unilateral):
     impulse = direct @ dr
     if len(loads):
         tyre = damping @ dr
+        nt = sys.n_tyres
         if unilateral:
-            tyre = np.maximum(tyre, 0.0)
+            tyre[:nt] = np.maximum(tyre[:nt], 0.0)
+        for j, curve in enumerate(curved):
+            if curve and tyre[nt + j] != 0.0:
+                raise InputError(f"the road jump at t = {t:g} s acts on the damper curve of "
+                                 f"{sys.corners[j]!r} directly: a curve has no impulse at an "
+                                 "infinite rate; give the road a ramp instead of a step")
         impulse = impulse + per_tyre @ tyre
     if not np.any(impulse):
         return y

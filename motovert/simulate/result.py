@@ -114,6 +114,11 @@ class SimulationResult:
         models lift-off.
     first_lift_off_time : float or None
         Start of the first lift-off interval [s], None without lift-off.
+    stop_contacts : list of dict
+        Intervals with a bump stop or top-out spring in contact (a nonlinear run with
+        suspension hardware): ``corner``, ``edge``, ``stop`` (``"bump"`` or ``"top_out"``),
+        ``start``, ``end``, ``duration`` [s] (located by the integrator's events),
+        ``released`` and ``peak_force`` [N] (on the output grid).
     """
 
     t: np.ndarray
@@ -131,6 +136,7 @@ class SimulationResult:
     states: dict = field(default_factory=dict, repr=False)
     info: dict = field(default_factory=dict, repr=False)
     notes: list = field(default_factory=list)
+    stop_contacts: list = field(default_factory=list)
 
     @property
     def valid(self):
@@ -249,6 +255,7 @@ class SimulationResult:
             "min": {k: _finite(v) for k, v in self.min().items()},
             "rms": {k: _finite(v) for k, v in self.rms().items()},
             "lift_off": [dict(item) for item in self.lift_off],
+            "stop_contacts": [dict(item) for item in self.stop_contacts],
             "model": self.model,
             "params": self.params,
             "nonlinear": self.nonlinear,
@@ -283,6 +290,12 @@ class SimulationResult:
                              f"{item['end']:.4f} s ({item['duration'] * 1e3:.1f} ms){tail}")
         else:
             lines.append("no lift-off: every tyre stays on the ground")
+        for item in self.stop_contacts:
+            what = "bump stop" if item["stop"] == "bump" else "top-out spring"
+            tail = "" if item["released"] else " (still in contact at the end)"
+            lines.append(f"{what} contact: {item['corner']} from {item['start']:.4f} s to "
+                         f"{item['end']:.4f} s ({item['duration'] * 1e3:.1f} ms, peak "
+                         f"{item['peak_force']:.4g} N){tail}")
         return "\n".join(lines)
 
     __str__ = table
