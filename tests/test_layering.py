@@ -28,7 +28,8 @@ LAYERS = [
     ("bridge", ["motovert.lti"]),
     ("analyses", ["motovert.modal", "motovert.frequency", "motovert.ride",
                   "motovert._ride_results", "motovert.comfort", "motovert.simulate",
-                  "motovert.active", "motovert.analysis", "motovert.study"]),
+                  "motovert.active", "motovert.analysis", "motovert.study",
+                  "motovert.suspension.equivalent"]),
     ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert"]),
 ]
 
