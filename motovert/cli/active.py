@@ -5,10 +5,12 @@ import argparse
 from motovert._defaults import DEFAULT_BUMP, DEFAULT_SPEED_M_S
 from motovert.cli.common import (
     add_json,
+    add_linearise,
     add_model_options,
     add_out,
     check_output,
     check_params,
+    linearise,
     number,
     refuse_inapplicable,
 )
@@ -43,6 +45,7 @@ def register(sub):
     p.add_argument("--gain", type=number("hook gain C", "N s/m"), default=None,
                    metavar="C",
                    help="skyhook/groundhook gain [N s/m] at every corner (default: see docs)")
+    add_linearise(p)
     add_out(p, "the comparison figure")
     p.add_argument("--plot", default=None, metavar="FILE.png", help=argparse.SUPPRESS)
     add_json(p)
@@ -65,17 +68,20 @@ def run(args):
         say("motovert active: warning: --plot is deprecated; use --out")
 
     from motovert.active import compare
+    from motovert.models import get_model
 
+    model = get_model(args.model)
+    pset, info, line = linearise(args, model)
     options = {} if args.gain is None else {"gain": args.gain}
-    result = compare(args.model, args.params, args.controller, road_class=args.road_class,
+    result = compare(model, pset, args.controller, road_class=args.road_class,
                      speed=args.speed, **options)
     if result.stable is False:
         raise UnstableSystemError(f"the {args.controller} closed loop is unstable; it was not "
                                   "analysed" + (" and no figure was written" if args.out
                                                 else ""))
-    payload = result.to_dict()
+    payload = {**result.to_dict(), "linearisation": info}
     payload.pop("transmissibility", None)  # large arrays: the Python API has them
-    text = result.table()
+    text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:
         import matplotlib
 

@@ -4,6 +4,7 @@ from motovert.cli.common import (
     add_frequency_options,
     add_json,
     add_limits,
+    add_linearise,
     add_model_options,
     add_out,
     check_budget,
@@ -11,6 +12,7 @@ from motovert.cli.common import (
     check_params,
     decades,
     frequency_band,
+    linearise,
     number,
     save_figure,
 )
@@ -52,6 +54,7 @@ def register(sub):
                         "wheelbase/V); default: each wheel's road on its own")
     add_frequency_options(p, FMIN_HZ, FMAX_HZ, None, total=POINTS)
     p.add_argument("--db", action="store_true", help="magnitude in dB on the plot (with --out)")
+    add_linearise(p, road=True)
     add_out(p, "the Bode plot")
     add_limits(p)
     add_json(p)
@@ -93,14 +96,15 @@ def run(args):
                  nbytes=n * pairs * BYTES_PER_VALUE, seconds=n * pairs * SECONDS_PER_VALUE,
                  advice=advice)
     f = np.geomspace(lo, hi, n)
+    pset, info, line = linearise(args, model)
     if inputs is None:
-        result = transmissibility(model, args.params, freq_hz=f, speed=args.speed,
+        result = transmissibility(model, pset, freq_hz=f, speed=args.speed,
                                   outputs=outputs)
     else:
-        result = frequency_response(model, args.params, freq_hz=f, inputs=inputs,
+        result = frequency_response(model, pset, freq_hz=f, inputs=inputs,
                                     outputs=outputs, speed=args.speed)
-    payload = result.to_dict()
-    text = result.table()
+    payload = {**result.to_dict(), "linearisation": info}
+    text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:
         fig = result.plot(db=args.db)
         save_figure(fig, args.out, "--out")

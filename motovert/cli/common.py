@@ -19,7 +19,8 @@ from pathlib import Path
 __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_options",
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
-           "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name"]
+           "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name",
+           "add_linearise", "linearise"]
 
 #: The built-in models (the same as :data:`motovert.models.MODELS`, which the tests
 #: check; spelled here so the parser needs no model import).
@@ -331,3 +332,56 @@ def save_figure(fig, path, option="--out"):
     finally:
         tmp.unlink(missing_ok=True)
     return path
+
+
+def add_linearise(parser, *, road=False, speed=False):
+    """``--linearise tangent|equivalent``: how a linear analysis linearises the hardware.
+
+    ``road`` and ``speed`` add ``--road-class`` and ``--speed`` for a subcommand that has
+    none: they then only apply to ``--linearise equivalent``.
+    """
+    from motovert._defaults import DEFAULT_SPEED_M_S
+
+    parser.add_argument("--linearise", default="tangent", choices=("tangent", "equivalent"),
+                        help="how the suspension hardware of --params (damper and spring "
+                             "curves, bump stops) is linearised: its tangent at the static "
+                             "position (default) or the Gaussian equivalent linearisation on "
+                             "the ISO road at the speed")
+    own = []
+    if road:
+        parser.add_argument("--road-class", default=None, metavar="A..H",
+                            help="ISO 8608 road class of --linearise equivalent (default C)")
+        own.append("road_class")
+    if speed:
+        parser.add_argument("--speed", default=None, metavar="V",
+                            type=number("forward speed V", "m/s", low=0, low_open=True),
+                            help="speed of --linearise equivalent [m/s] (default "
+                                 f"{DEFAULT_SPEED_M_S:g})")
+        own.append("speed")
+    parser.set_defaults(linearise_options=tuple(own))
+
+
+def linearise(args, model, *, gd_n0=None):
+    """The parameter set a linear subcommand analyses: ``(set, JSON info, text line)``.
+
+    Raises
+    ------
+    InputError
+        ``--road-class``/``--speed`` given for the tangent (where they only serve the
+        equivalent linearisation), or ``--linearise equivalent`` without hardware.
+    """
+    from motovert._defaults import DEFAULT_SPEED_M_S
+    from motovert.errors import InputError
+    from motovert.suspension.equivalent import describe, linearised_params
+
+    if args.linearise == "tangent":
+        for dest in args.linearise_options:
+            if getattr(args, dest, None) is not None:
+                flag = "--" + dest.replace("_", "-")
+                raise InputError(f"{flag} does not apply to --linearise tangent; it is for "
+                                 "--linearise equivalent")
+    road_class = getattr(args, "road_class", None) or "C"
+    speed = getattr(args, "speed", None) or DEFAULT_SPEED_M_S
+    pset, info = linearised_params(model, args.params, args.linearise, road_class=road_class,
+                                   speed=speed, gd_n0=gd_n0)
+    return pset, info, describe(info)

@@ -1,6 +1,6 @@
 """``motovert modes``: the modal table of a model."""
 
-from motovert.cli.common import add_json, add_model_options, check_params
+from motovert.cli.common import add_json, add_linearise, add_model_options, check_params, linearise
 
 __all__ = ["register"]
 
@@ -8,6 +8,7 @@ __all__ = ["register"]
 def register(sub):
     p = sub.add_parser("modes", help="undamped and damped modes of a model")
     add_model_options(p)
+    add_linearise(p, road=True, speed=True)
     add_json(p)
     p.set_defaults(run=run)
 
@@ -19,5 +20,8 @@ def run(args):
     from motovert.modal import modal_analysis
     from motovert.models import get_model
 
-    result = modal_analysis(get_model(args.model), args.params)
-    emit(args, result.to_dict(), result.table())
+    model = get_model(args.model)
+    pset, info, line = linearise(args, model)
+    result = modal_analysis(model, pset)
+    emit(args, {**result.to_dict(), "linearisation": info},
+         "\n".join(x for x in (line, result.table()) if x))

@@ -7,6 +7,7 @@ from motovert.cli.common import (
     add_frequency_options,
     add_json,
     add_limits,
+    add_linearise,
     add_model_options,
     add_out,
     check_budget,
@@ -14,6 +15,7 @@ from motovert.cli.common import (
     check_params,
     decades,
     frequency_band,
+    linearise,
     number,
     refuse_inapplicable,
     save_figure,
@@ -69,6 +71,7 @@ def register(sub):
                    default=None, metavar="N",
                    help="Pade order of the delay for --method lyapunov (default: automatic, "
                         ">= 10)")
+    add_linearise(p)
     add_out(p, "the PSD plot")
     add_limits(p)
     add_comfort_options(p)
@@ -109,13 +112,16 @@ def run(args):
     from motovert.models import get_model
     from motovert.ride import ride_response
 
+    model = get_model(args.model)
+    args.road_class = cls
+    pset, info, line = linearise(args, model, gd_n0=gd_n0)
     result = ride_response(
-        get_model(args.model), args.params, road_class=cls, gd_n0=gd_n0,
+        model, pset, road_class=cls, gd_n0=gd_n0,
         bound=args.bound or "mean", speed=args.speed, method=args.method, band_hz=(lo, hi),
         points_per_decade=ppd, pade_order=args.pade_order,
         comfort_output=args.comfort_output, exposure_s=args.exposure)
-    payload = result.to_dict()
-    text = result.table()
+    payload = {**result.to_dict(), "linearisation": info}
+    text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:
         fig = result.plot()
         save_figure(fig, args.out, "--out")

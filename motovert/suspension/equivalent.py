@@ -323,7 +323,8 @@ def equivalent_sweep(model, params=None, *, road_classes="ABCDE", speeds=(20.0,)
             "tangent": dict(results[0][0].tangent)}
 
 
-def linearised_params(model, params, linearisation="tangent", *, road_class="C", speed=20.0):
+def linearised_params(model, params, linearisation="tangent", *, road_class="C", speed=20.0,
+                      gd_n0=None):
     """The parameter set a linear analysis uses, and a description of its linearisation.
 
     Returns
@@ -346,7 +347,8 @@ def linearised_params(model, params, linearisation="tangent", *, road_class="C",
         return pset, {"linearisation": None, "coefficients": {}}
     if linearisation == "tangent":
         return pset, {"linearisation": "tangent", "coefficients": pset.hardware.tangents()}
-    result = equivalent_linearisation(model, pset, road_class=road_class, speed=speed)
+    result = equivalent_linearisation(model, pset, road_class=road_class, speed=speed,
+                                      gd_n0=gd_n0)
     return result.params, result.to_dict()
 
 
@@ -357,5 +359,6 @@ def describe(info):
     values = ", ".join(f"{k} = {v:.6g}" for k, v in info["coefficients"].items())
     if info["linearisation"] == "tangent":
         return f"linearisation: tangent at the static position ({values})"
-    return (f"linearisation: equivalent (Gaussian, ISO road {info['road_class']} at "
+    road = info["road_class"] or f"Gd(n0) = {info['gd_n0']:.3g} m^3"
+    return (f"linearisation: equivalent (Gaussian, ISO road {road} at "
             f"{info['speed_m_s']:g} m/s, {info['iterations']} iterations): {values}")
