@@ -43,7 +43,8 @@ from motovert.suspension.curves import Curve
 from motovert.suspension.hardware import corner_edges
 
 __all__ = ["gaussian_equivalent", "equivalent_linearisation", "equivalent_sweep",
-           "EquivalentResult", "linearised_params", "describe", "LINEARISATIONS"]
+           "EquivalentResult", "linearised_params", "describe", "spring_curve",
+           "LINEARISATIONS"]
 
 #: The linearisations of hardware the linear analyses offer.
 LINEARISATIONS = ("tangent", "equivalent")
@@ -97,9 +98,9 @@ def gaussian_equivalent(curve, sigma):
     return math.fsum(terms)
 
 
-def _total_spring(corner, k):
+def spring_curve(corner, k):
     """The corner's spring and stops as one piecewise-linear :class:`Curve` (k [N/m] the
-    linear stiffness where there is no spring curve)."""
+    linear stiffness, used where there is no spring curve)."""
     knots = {0.0, -1.0, 1.0}
     if corner.spring is not None:
         knots |= set(corner.spring.x)
@@ -171,6 +172,13 @@ class EquivalentResult:
 
     __str__ = table
 
+    def plot(self, fig=None):
+        """The curves with their tangent and equivalent lines
+        (:func:`motovert.plotting.suspension.hardware_plot`)."""
+        from motovert.plotting.suspension import hardware_plot
+
+        return hardware_plot(self.params, equivalent=self, fig=fig)
+
 
 def _corner_system(model, pset, edges):
     """A state space from the road inputs to every corner's deflection and its rate."""
@@ -222,7 +230,7 @@ def _update(pset, rms):
                                       else gaussian_equivalent(corner.damper, r["velocity"]))
         if corner.spring is not None or corner.stop is not None:
             k = pset[corner.spring_key]
-            total = _total_spring(corner, k if corner.spring is None else 0.0)
+            total = spring_curve(corner, k if corner.spring is None else 0.0)
             out[corner.spring_key] = (total.tangent() if r["deflection"] == 0.0
                                       else gaussian_equivalent(total, r["deflection"]))
     return out
@@ -309,7 +317,8 @@ def equivalent_sweep(model, params=None, *, road_classes="ABCDE", speeds=(20.0,)
     -------
     dict
         ``road_classes``, ``speeds`` [m/s] and ``coefficients``: ``{key: array (classes,
-        speeds)}`` [N/m or N s/m], with ``tangent`` ``{key: value}``.
+        speeds)}`` [N/m or N s/m], with ``tangent`` ``{key: value}`` and ``units``
+        ``{key: unit}``; plot it with :func:`motovert.plotting.suspension.equivalent_plot`.
     """
     classes = list(road_classes)
     speeds = [check_positive(v, "V", "m/s", label="forward speed", error=InputError)
@@ -319,8 +328,10 @@ def equivalent_sweep(model, params=None, *, road_classes="ABCDE", speeds=(20.0,)
     keys = list(results[0][0].coefficients)
     coefficients = {k: np.array([[r.coefficients[k] for r in row] for row in results])
                     for k in keys}
+    schema = results[0][0].params.schema
     return {"road_classes": classes, "speeds": np.array(speeds), "coefficients": coefficients,
-            "tangent": dict(results[0][0].tangent)}
+            "tangent": dict(results[0][0].tangent),
+            "units": {k: schema[k].unit for k in keys}}
 
 
 def linearised_params(model, params, linearisation="tangent", *, road_class="C", speed=20.0,
