@@ -58,6 +58,9 @@ class CornerForces:
         self.k = [float(values[c.spring_key]) for c in self.corners]
         self.c = [float(values[c.damper_key]) for c in self.corners]
         self.n_q, self.n_road = len(q), len(r)
+        m = len(self.names)
+        self._scalar = [(j, m + j, self._corner_force(*args)) for j, args in enumerate(
+            zip(self.corners, self.preloads, self.k, self.c, strict=True))]
 
     def __len__(self):
         return len(self.names)
@@ -65,10 +68,17 @@ class CornerForces:
     def __call__(self, ql, qdl, rl, rdl):
         """The total forces [N] at one state (lists of floats in, list out)."""
         xs = self._fn(ql, qdl, rl, rdl)
-        m = len(self.names)
-        return [f0 + c.spring_force(-xs[j], k) - c.damper_force(xs[m + j], cc)
-                for j, (c, f0, k, cc) in enumerate(zip(self.corners, self.preloads, self.k,
-                                                       self.c, strict=True))]
+        return [force(xs[j], xs[m]) for j, m, force in self._scalar]
+
+    @staticmethod
+    def _corner_force(corner, f0, k, c):
+        """``H(x, x')`` of one corner as one closure (the integrator's hot path)."""
+        spring = corner.spring if corner.spring is not None else (lambda d: k * d)
+        damper = corner.damper if corner.damper is not None else (lambda v: c * v)
+        if corner.stop is None:
+            return lambda x, v: f0 + spring(-x) - damper(v)
+        stop = corner.stop.force
+        return lambda x, v: f0 + spring(-x) + stop(-x) - damper(v)
 
     def array(self, q, qd, r, rd):
         """The total forces [N] on a time grid: shape (corners, samples)."""
