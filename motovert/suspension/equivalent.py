@@ -22,9 +22,11 @@ spectral ride analysis (:func:`motovert.ride.ride_response` on the state space w
 outputs are each hardware corner's deflection and its rate), the coefficients are
 updated, until the largest relative change is below ``tol``.
 
-The mean of the motion is taken as zero: an asymmetric damper on a real road also
-shifts the mean ride height ("packing"), which this linearisation does not model; the
-test suite measures what that costs on the quarter car (see the user guide).
+The motion is linearised about zero mean.  An asymmetric damper also has a mean force
+``E[F(v)]`` on the road, which the spring in parallel carries: the suspension packs
+down by ``E[F(v)] / k_eq`` on average; it is reported (``mean_compression``) but not fed
+back into the fluctuations.  The test suite measures the accuracy against long
+nonlinear simulations on the quarter car (see the user guide).
 """
 
 import math
@@ -42,7 +44,7 @@ from motovert.models.parameters import ParameterSet
 from motovert.suspension.curves import Curve
 from motovert.suspension.hardware import corner_edges
 
-__all__ = ["gaussian_equivalent", "equivalent_linearisation", "equivalent_sweep",
+__all__ = ["gaussian_equivalent", "gaussian_mean", "equivalent_linearisation", "equivalent_sweep",
            "EquivalentResult", "linearised_params", "describe", "spring_curve",
            "LINEARISATIONS"]
 
@@ -98,6 +100,26 @@ def gaussian_equivalent(curve, sigma):
     return math.fsum(terms)
 
 
+def gaussian_mean(curve, sigma):
+    """``E[F(v)]`` for v zero-mean Gaussian of RMS ``sigma`` [N] (closed form per segment:
+    ``a_i (Phi(z_i+1) - Phi(z_i)) + b_i sigma (phi(z_i) - phi(z_i+1))``).
+
+    Zero for an odd curve; for an asymmetric damper the mean force that packs the
+    suspension down (rebound stronger than compression: > 0).
+    """
+    sigma = check_positive(sigma, "sigma", "-", label="RMS of the curve's abscissa",
+                           error=InputError)
+    x, f, b = curve.x, curve.force, curve.slopes
+    edges = [-math.inf, *x[1:-1], math.inf]
+    terms = []
+    for i, slope in enumerate(b):
+        a = f[i] - slope * x[i]
+        zl, zu = edges[i] / sigma, edges[i + 1] / sigma
+        terms.append(a * (_Phi(zu) - _Phi(zl)))
+        terms.append(slope * sigma * (_phi(zl) - _phi(zu)))
+    return math.fsum(terms)
+
+
 def spring_curve(corner, k):
     """The corner's spring and stops as one piecewise-linear :class:`Curve` (k [N/m] the
     linear stiffness, used where there is no spring curve)."""
@@ -125,7 +147,9 @@ class EquivalentResult:
         Equivalent and tangent value of every replaced parameter [N/m or N s/m].
     rms : dict of str -> dict
         Per corner the RMS extension rate ``velocity`` [m/s] and ``deflection`` [m] of
-        the converged linear model.
+        the converged linear model, the damper's mean force ``mean_damper_force`` [N]
+        and the mean compression it causes, ``mean_compression`` [m] (packing: an
+        asymmetric damper lowers the mean ride position; see :func:`gaussian_mean`).
     iterations : int
         Fixed-point iterations to convergence.
     history : list of dict
@@ -167,7 +191,8 @@ class EquivalentResult:
             lines.append(f"  {key:<8} {value:>12.6g}   (tangent {self.tangent[key]:.6g})")
         for corner, r in self.rms.items():
             lines.append(f"  {corner}: RMS extension rate {r['velocity']:.4g} m/s, RMS "
-                         f"deflection {r['deflection'] * 1e3:.4g} mm")
+                         f"deflection {r['deflection'] * 1e3:.4g} mm, mean compression "
+                         f"(packing) {r['mean_compression'] * 1e3:.4g} mm")
         return "\n".join(lines)
 
     __str__ = table
@@ -215,8 +240,25 @@ def _rms(model, pset, edges, road, ride_options):
     system = _corner_system(model, pset, edges)
     result = ride_response(system, outputs=list(system.output_labels),
                            wheelbase=model.wheelbase_value(pset), **road, **ride_options)
-    return {c: {"velocity": result.rms[f"{c}_velocity"],
-                "deflection": result.rms[f"{c}_deflection"]} for c in edges}, result
+    return {c: {"velocity": float(result.rms[f"{c}_velocity"]),
+                "deflection": float(result.rms[f"{c}_deflection"])} for c in edges}, result
+
+
+def _packing(pset, coefficients, rms):
+    """Mean compression of each damper-curve corner [m]: ``E[D(v)] / k_eq``.
+
+    The damper's mean force must be carried by the spring in parallel (the body and
+    the wheel are in mean equilibrium and each suspension of the zoo's models is the
+    only support in its load path), so an asymmetric damper lowers the mean ride
+    position by ``E[D(v)] / k`` (rebound stronger than compression: packs down).
+    """
+    for name, corner in pset.hardware.corners.items():
+        r = rms[name]
+        mean = (0.0 if corner.damper is None or r["velocity"] == 0.0
+                else gaussian_mean(corner.damper, r["velocity"]))
+        k = coefficients.get(corner.spring_key, pset[corner.spring_key])
+        r["mean_damper_force"] = mean
+        r["mean_compression"] = mean / k
 
 
 def _update(pset, rms):
@@ -299,6 +341,7 @@ def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, 
                                hardware=pset.hardware, linearisation="equivalent")
         if change <= tol:
             rms, ride = _rms(model, current, edges, road, ride_options)
+            _packing(pset, new, rms)
             return EquivalentResult(current, dict(new), tangent, rms, iteration, history,
                                     ride.road_class, ride.gd_n0, speed, tol)
     raise ConvergenceError(f"the equivalent linearisation of {pset.name!r} did not converge in "
