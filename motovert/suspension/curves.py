@@ -87,7 +87,7 @@ class Curve:
         if bad.size:
             i = int(bad[0])
             raise ParameterError(f"{self.where}.{xname} must be strictly increasing [{xunit}]: "
-                                 f"point {i + 1} is {x[i + 1]:g} after {x[i]:g}")
+                                 f"point {i + 2} is {x[i + 1]:g} after {x[i]:g}")
         bad = np.flatnonzero(np.diff(f) < 0)
         if bad.size:
             i = int(bad[0])
