@@ -13,6 +13,7 @@ from motovert.cli.common import (
     linearise,
     number,
     refuse_inapplicable,
+    with_linearisation,
 )
 
 __all__ = ["register", "CHOICES", "USES"]
@@ -79,7 +80,7 @@ def run(args):
         raise UnstableSystemError(f"the {args.controller} closed loop is unstable; it was not "
                                   "analysed" + (" and no figure was written" if args.out
                                                 else ""))
-    payload = {**result.to_dict(), "linearisation": info}
+    payload = {**result.to_dict(), **with_linearisation(info)}
     payload.pop("transmissibility", None)  # large arrays: the Python API has them
     text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:

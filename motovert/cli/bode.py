@@ -15,6 +15,7 @@ from motovert.cli.common import (
     linearise,
     number,
     save_figure,
+    with_linearisation,
 )
 
 __all__ = ["register", "FMIN_HZ", "FMAX_HZ", "POINTS", "BYTES_PER_VALUE", "SECONDS_PER_VALUE"]
@@ -103,7 +104,7 @@ def run(args):
     else:
         result = frequency_response(model, pset, freq_hz=f, inputs=inputs,
                                     outputs=outputs, speed=args.speed)
-    payload = {**result.to_dict(), "linearisation": info}
+    payload = {**result.to_dict(), **with_linearisation(info)}
     text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:
         fig = result.plot(db=args.db)

@@ -20,7 +20,7 @@ __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
            "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name",
-           "add_linearise", "linearise"]
+           "add_linearise", "linearise", "with_linearisation"]
 
 #: The built-in models (the same as :data:`motovert.models.MODELS`, which the tests
 #: check; spelled here so the parser needs no model import).
@@ -385,3 +385,9 @@ def linearise(args, model, *, gd_n0=None):
     pset, info = linearised_params(model, args.params, args.linearise, road_class=road_class,
                                    speed=speed, gd_n0=gd_n0)
     return pset, info, describe(info)
+
+
+def with_linearisation(info):
+    """``{"linearisation": info}`` for a set with hardware, ``{}`` for a linear one (the
+    JSON of a plain set stays the analysis's own ``to_dict()``)."""
+    return {"linearisation": info} if info.get("linearisation") else {}

@@ -1,6 +1,13 @@
 """``motovert modes``: the modal table of a model."""
 
-from motovert.cli.common import add_json, add_linearise, add_model_options, check_params, linearise
+from motovert.cli.common import (
+    add_json,
+    add_linearise,
+    add_model_options,
+    check_params,
+    linearise,
+    with_linearisation,
+)
 
 __all__ = ["register"]
 
@@ -23,5 +30,5 @@ def run(args):
     model = get_model(args.model)
     pset, info, line = linearise(args, model)
     result = modal_analysis(model, pset)
-    emit(args, {**result.to_dict(), "linearisation": info},
+    emit(args, {**result.to_dict(), **with_linearisation(info)},
          "\n".join(x for x in (line, result.table()) if x))

@@ -19,6 +19,7 @@ from motovert.cli.common import (
     number,
     refuse_inapplicable,
     save_figure,
+    with_linearisation,
 )
 
 __all__ = ["register", "METHOD_USES", "ROAD_USES", "BYTES_PER_POINT", "SECONDS_PER_POINT"]
@@ -120,7 +121,7 @@ def run(args):
         bound=args.bound or "mean", speed=args.speed, method=args.method, band_hz=(lo, hi),
         points_per_decade=ppd, pade_order=args.pade_order,
         comfort_output=args.comfort_output, exposure_s=args.exposure)
-    payload = {**result.to_dict(), "linearisation": info}
+    payload = {**result.to_dict(), **with_linearisation(info)}
     text = "\n".join(x for x in (line, result.table()) if x)
     if args.out:
         fig = result.plot()

@@ -174,6 +174,11 @@ def simulate_linear(model, params=None, *, road, speed, duration, dt=1e-3, x0=No
     """
     s = prepare(model, params, road, speed, duration, dt, x0, forces, check_dt,
                 refine=refine, max_memory=max_memory)
+    if s.pset.hardware is not None:  # say how the curves and stops were linearised
+        values = ", ".join(f"{k} = {s.values[k]:.6g}" for k in s.pset.hardware.tangents())
+        s.notes.append(f"suspension hardware linearised ({s.pset.linearisation}): "
+                       f"{values or 'stops only, not touched in the linear model'}; "
+                       "simulate nonlinearly for the curves and stops themselves")
     model, num = s.model, s.numeric
     n = len(model.coordinates)
     Minv = np.linalg.inv(num.M)
