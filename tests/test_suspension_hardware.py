@@ -253,3 +253,65 @@ def test_cli_says_which_linearisation_it_used(tmp_path, capsys):
 def test_cli_linearise_refusals(capsys, argv, message):
     status, out, err = run(capsys, *argv)
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+# -- models whose suspension sits on the road, rider seat, figures ------------------------
+HALF = """m_s = 230.0
+I_y = 55.0
+a = 0.68
+b = 0.72
+k_f = 17778.0
+k_r = 21308.0
+c_f = 1400.0
+c_r = 1800.0
+[curves.damper_front]
+velocity = [-1.0, 0.0, 1.0]
+force = [-800.0, 0.0, 2000.0]
+"""
+
+
+def test_a_damper_curve_on_the_road_has_no_step_impulse_and_no_equivalent():
+    from motovert.errors import InputError
+    from motovert.profiles import Step
+    from motovert.simulate import simulate_nonlinear
+    from motovert.suspension.equivalent import equivalent_linearisation
+
+    pset = load("", "half_car", HALF)
+    with pytest.raises(InputError, match="the road jump at t = 0.1 s acts on the damper curve "
+                       "of 'K_f' directly: a curve has no impulse at an infinite rate"):
+        simulate_nonlinear("half_car", pset, road=Step(0.02, x0=1.0), speed=10.0,
+                           duration=0.3)
+    with pytest.raises(InputError, match="the front suspension of half_car acts on the road "
+                       "directly \\(no unsprung mass\\): its extension rate has no finite RMS"):
+        equivalent_linearisation("half_car", pset)
+
+
+def test_rider_seat_curves_and_figures():
+    import matplotlib
+
+    from motovert.plotting import equivalent_plot, hardware_plot
+    from motovert.suspension.equivalent import equivalent_linearisation, equivalent_sweep
+
+    rider = get_model("motorcycle_rider")
+    pset = ParameterSet.from_toml(rider.schema, rider.params().to_toml()
+                                  + "[curves.damper_seat]\nvelocity = [-1.0, 0.0, 1.0]\n"
+                                  "force = [-600.0, 0.0, 900.0]\n")
+    assert pset["c_r"] == 750.0
+    eq = equivalent_linearisation(rider, pset, road_class="C", speed=20.0)
+    # two segments meeting at 0: the Gaussian equivalent is their mean whatever sigma
+    assert eq.coefficients["c_r"] == pytest.approx(750.0, rel=1e-13)
+    # packing E[F(v)]/k = (900 - 600)/2 E|v| / k_r with E|v| = sigma sqrt(2/pi)
+    sigma = eq.rms["seat"]["velocity"]
+    assert eq.rms["seat"]["mean_compression"] == pytest.approx(
+        150.0 * sigma * (2 / 3.141592653589793) ** 0.5 / pset["k_r"], rel=1e-12)
+    fig = hardware_plot(pset, eq)
+    assert isinstance(fig, matplotlib.figure.Figure) and len(fig.axes) == 2
+    sweep = equivalent_sweep("quarter_car", load(DAMPER.replace("front", "rear"),
+                                                 "quarter_car",
+                                                 "m_s = 118.0\nm_u = 22.0\nk_s = 24000.0\n"
+                                                 "k_t = 190000.0\n"),
+                             road_classes="B", speeds=[10.0, 20.0])
+    fig = equivalent_plot(sweep)
+    assert isinstance(fig, matplotlib.figure.Figure)
+    assert fig.axes[0].get_ylabel() == "c_s [N s/m]"
+    matplotlib.pyplot.close("all")
