@@ -315,3 +315,19 @@ def test_rider_seat_curves_and_figures():
     assert isinstance(fig, matplotlib.figure.Figure)
     assert fig.axes[0].get_ylabel() == "c_s [N s/m]"
     matplotlib.pyplot.close("all")
+
+
+def test_simulation_figure_shades_the_stop_contacts():
+    import matplotlib
+
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate_nonlinear
+
+    pset = load(DAMPER + "[bump_stops.front]\nclearance = 0.02\nk = 4e5\n")
+    res = simulate_nonlinear("motorcycle", pset, road=CosineBump(0.06, 0.4), speed=10.0,
+                             duration=0.3)
+    assert res.stop_contacts
+    fig = res.plot()
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert "front bump stop" in labels
+    matplotlib.pyplot.close(fig)

@@ -39,7 +39,8 @@ def simulation_plot(result, fig=None, *, compare=None):
     What the paper's Figures 4-6 draw, for any model: a panel is skipped where the
     model has none of its outputs; a model without pitch (the quarter car) shows its
     tyre load in the middle panel, and its body and wheel in the last.  Intervals with
-    a wheel off the ground (:attr:`SimulationResult.lift_off`) are shaded.
+    a wheel off the ground (:attr:`SimulationResult.lift_off`) are shaded, and so are
+    the bump-stop and top-out contacts (:attr:`SimulationResult.stop_contacts`).
 
     Parameters
     ----------
@@ -96,7 +97,14 @@ def simulation_plot(result, fig=None, *, compare=None):
             seen.add(tyre)
             ax.axvspan(item["start"], item["end"], color=_shade(result, tyre), alpha=0.15,
                        lw=0, label=f"{tyre} lift-off" if first else None)
-    if result.lift_off:
+        for item in result.stop_contacts:  # bump stops and top-out springs in contact
+            key = (item["corner"], item["stop"])
+            first = key not in seen and ax is axes[0]
+            seen.add(key)
+            ax.axvspan(item["start"], item["end"], color="tab:orange", alpha=0.2, lw=0,
+                       label=f"{item['corner']} {item['stop'].replace('_', '-')} stop"
+                       if first else None)
+    if result.lift_off or result.stop_contacts:
         axes[0].legend(fontsize="small", loc="upper right")
     axes[-1].set_xlabel("time [s]")
     road = result.road.get("kind", "")
