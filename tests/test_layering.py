@@ -31,7 +31,8 @@ LAYERS = [
     # motovert.analysis
     ("analyses", ["motovert.modal", "motovert.analysis", "motovert.simulate",
                   "motovert.active", "motovert.study", "motovert.frequency", "motovert.ride",
-                  "motovert._ride_results", "motovert.comfort"]),
+                  "motovert._ride_results", "motovert.comfort",
+                  "motovert.suspension.equivalent"]),
     ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert"]),
 ]
 

@@ -117,6 +117,11 @@ class SimulationResult:
     comfort_point : str
         The model's comfort point (:attr:`motovert.models.VehicleModel.comfort_point`), the
         output :meth:`comfort` judges by default.
+    stop_contacts : list of dict
+        Intervals with a bump stop or top-out spring in contact (a nonlinear run with
+        suspension hardware): ``corner``, ``edge``, ``stop`` (``"bump"`` or ``"top_out"``),
+        ``start``, ``end``, ``duration`` [s] (located by the integrator's events),
+        ``released`` and ``peak_force`` [N] (on the output grid).
     """
 
     t: np.ndarray
@@ -135,6 +140,7 @@ class SimulationResult:
     info: dict = field(default_factory=dict, repr=False)
     notes: list = field(default_factory=list)
     comfort_point: str = "acc_s"
+    stop_contacts: list = field(default_factory=list)
 
     @property
     def valid(self):
@@ -253,6 +259,7 @@ class SimulationResult:
             "min": {k: _finite(v) for k, v in self.min().items()},
             "rms": {k: _finite(v) for k, v in self.rms().items()},
             "lift_off": [dict(item) for item in self.lift_off],
+            "stop_contacts": [dict(item) for item in self.stop_contacts],
             "model": self.model,
             "params": self.params,
             "nonlinear": self.nonlinear,
@@ -287,6 +294,12 @@ class SimulationResult:
                              f"{item['end']:.4f} s ({item['duration'] * 1e3:.1f} ms){tail}")
         else:
             lines.append("no lift-off: every tyre stays on the ground")
+        for item in self.stop_contacts:
+            what = "bump stop" if item["stop"] == "bump" else "top-out spring"
+            tail = "" if item["released"] else " (still in contact at the end)"
+            lines.append(f"{what} contact: {item['corner']} from {item['start']:.4f} s to "
+                         f"{item['end']:.4f} s ({item['duration'] * 1e3:.1f} ms, peak "
+                         f"{item['peak_force']:.4g} N){tail}")
         return "\n".join(lines)
 
     __str__ = table
