@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motovert.analysis.modal_batch import ModalBatch, modal_batch
 from motovert.errors import ConvergenceError
 from motovert.graph import state_matrix
 
 __all__ = ["Mode", "ModalResult", "modal_analysis", "energy_shares", "MODE_NAMES",
-           "MIXED_SHARE"]
+           "MIXED_SHARE", "modal_batch", "ModalBatch"]
 
 #: Mode names by dominant coordinate; other coordinates name their mode after themselves.
 MODE_NAMES = {"z_s": "bounce", "theta": "pitch", "z_uf": "front hop", "z_ur": "rear hop",
