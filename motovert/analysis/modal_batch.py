@@ -18,7 +18,8 @@ with stacked numpy linear algebra instead of a Python loop:
    The assignment maximising the summed projection is the same permutation search.
 
 One overdamped mode (two real roots) is paired as ``modal_analysis`` pairs them.  A set where
-the fast path could differ from ``modal_analysis`` (several overdamped modes; two assignments within :data:`_MARGIN` of each other; more than six modes)
+the fast path could differ from ``modal_analysis`` (several overdamped modes; two assignments
+within :data:`_MARGIN` of each other; more than six modes)
 goes through ``modal_analysis``'s own one-set algorithm.  A set that is not physical is
 marked (``valid``, ``failure``) and its row is NaN; it does not stop the batch.
 """

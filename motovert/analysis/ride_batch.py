@@ -1,0 +1,326 @@
+"""Ride metrics of many parameter sets at once: :func:`ride_batch`.
+
+Row i is :func:`motovert.ride.ride_sweep` (and, at one road and speed,
+:func:`motovert.ride.ride_response`) of set i by the same spectral method: the same
+integration grid (the ride module's log grid, refined around a set's lightly damped poles),
+the same exact second-order frequency response (evaluated from poles and residues, see
+:func:`_residue_response`), the same ISO 2631-1 Wk/We weights and the same band integral with
+analytic tails (the ride module's ``_integrate``, fed all sets of a stack as extra columns
+when they share a wheelbase delay).  What the batch saves is the per-set set-up of the model,
+the grid, the weighting curves and the Python work around them, and the solve per grid
+frequency: each set's response comes from its poles and residues in one product over the
+whole grid (a set whose eigenvectors are nearly defective is solved per frequency instead).
+
+A set that is not physical (a parameter out of range, too extreme for double precision, an
+unstable or undamped mode) is marked invalid and its metrics are NaN.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from motovert._validate import check_choice
+from motovert.analysis._batch import (
+    FAILURES,
+    check_samples,
+    chunk_bounds,
+    evaluate_chunk,
+    mark_rate_spread,
+)
+from motovert.analysis.modal_batch import _state_eigenvalues
+
+__all__ = ["RideBatch", "ride_batch"]
+
+#: Sets whose frequency responses are solved together: on the default 4000-point grid a
+#: stack of 32 four-coordinate sets with 14 outputs and two road inputs holds ~60 MB of
+#: responses and ~30 MB of dynamic-stiffness matrices.
+_STACK = 32
+#: Failure code of a set with an unstable or undamped mode (appended to FAILURES below).
+_UNSTABLE = 4
+
+
+@dataclass(frozen=True)
+class RideBatch:
+    """Ride metrics of n parameter sets over speeds x road classes.
+
+    Attributes
+    ----------
+    model, params : str
+    speeds : ndarray (n_v,)
+        [m/s]
+    road_classes : list of str or None
+    gd_n0 : ndarray (n_r,)
+        [m^3]
+    rms : dict of str -> ndarray (n, n_v, n_r)
+        RMS of each output [its unit] (band-limited outputs as :func:`ride_sweep`).
+    units : dict of str -> str
+    weighted_acc_wk : ndarray (n, n_v, n_r) or None
+        ISO 2631-1 Wk-weighted RMS acceleration at the comfort point [m/s^2].
+    weighted_acc_we : ndarray (n, n_v, n_r) or None
+        We-weighted RMS pitch acceleration [rad/s^2] (with ``acc_theta`` among the outputs).
+    tire_load_ratio : dict of str -> ndarray (n, n_v, n_r)
+        Dynamic tyre-load ratio sigma_F / F_static [-] per wheel.
+    static_tire_load : dict of str -> ndarray (n,)
+        [N]
+    comfort_point : str or None
+    valid : ndarray of bool (n,)
+    failure : ndarray of int8 (n,)
+        Index into :data:`FAILURES` (0 valid).
+    """
+
+    model: str
+    params: str
+    speeds: np.ndarray
+    road_classes: list
+    gd_n0: np.ndarray
+    rms: dict
+    units: dict
+    weighted_acc_wk: np.ndarray
+    weighted_acc_we: np.ndarray
+    tire_load_ratio: dict
+    static_tire_load: dict
+    comfort_point: str
+    valid: np.ndarray
+    failure: np.ndarray
+
+    FAILURES = (*FAILURES, "an unstable or undamped mode (no finite RMS)")
+
+    def __len__(self):
+        return int(self.valid.size)
+
+
+def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd_n0=None,
+               bound="mean", waviness=2.0, outputs=None, band_hz=None, points_per_decade=None,
+               comfort_output=None, chunk_size=None):
+    """Random-road ride metrics of many parameter sets: row i is ``ride_sweep`` of set i.
+
+    Parameters
+    ----------
+    model : VehicleModel or str
+    params : optional
+        The base set: the values of the keys ``samples`` does not vary.
+    samples : mapping of str -> array_like (n,)
+        Values of the varied parameter keys [SI units].
+    road_classes : str or sequence of str
+        ISO 8608 classes (default "C").
+    speeds : float or array_like
+        Forward speeds V [m/s] (default 20).
+    gd_n0, bound, waviness, outputs, band_hz, points_per_decade, comfort_output
+        As :func:`motovert.ride.ride_sweep`.
+    chunk_size : int, optional
+        Sets evaluated together (the result does not depend on it).
+
+    Returns
+    -------
+    RideBatch
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from motovert.analysis.ride_batch import ride_batch
+    >>> b = ride_batch("quarter_car", samples={"c_s": np.array([1000.0, 1500.0])})
+    >>> b.rms["acc_s"].shape, b.valid.tolist()
+    ((2, 1, 1), [True, True])
+    """
+    from motovert import ride
+    from motovert.models import as_model
+
+    model = as_model(model)
+    checked = check_samples(model, params, samples)
+    band_hz = ride.DEFAULT_BAND_HZ if band_hz is None else band_hz
+    ppd = ride.DEFAULT_POINTS_PER_DECADE if points_per_decade is None else points_per_decade
+    setup = ride._setup(model, checked.pset, outputs, None, None, waviness, comfort_output)
+    V = ride._speeds(speeds)
+    labels, gds = ride._road_values(road_classes, gd_n0, check_choice(
+        bound, "road class bound", ("mean", "lower", "upper")))
+    base_grid = ride.ride_frequency_grid(band_hz, ppd)
+    columns = _columns(setup)
+    n, shape = checked.n, (checked.n, V.size, gds.size)
+    rms = {c: np.full(shape, np.nan) for c in columns}
+    tyre_edges = _tyre_edges(model, setup)
+    loads = {ride._wheel(o): np.full(n, np.nan) for o in tyre_edges}
+    failure = np.zeros(n, np.int8)
+    with ride._overflow_guard(V, gds, setup.waviness, band_hz, None):
+        for start, stop in chunk_bounds(n, chunk_size):
+            numeric, code = evaluate_chunk(model, checked, start, stop)
+            lam = _state_eigenvalues(numeric.M, numeric.C, numeric.K)
+            code = mark_rate_spread(code, np.abs(lam))
+            code[(code == 0) & _unstable(lam)] = _UNSTABLE
+            failure[start:stop] = code
+            ok = np.flatnonzero(code == 0)
+            for o, edge in tyre_edges.items():
+                loads[ride._wheel(o)][start + ok] = np.abs(numeric.static_forces[edge][ok])
+            Y = model.output_maps(numeric)
+            Y = {k: v[:, [model.output_names.index(o) for o in setup.outputs]]
+                 for k, v in Y.items()}
+            wheelbase = _wheelbase(model, numeric)
+            for rows, f in _grids(ride, lam, ok, base_grid, band_hz, ppd):
+                for i in range(0, rows.size, _STACK):
+                    part = rows[i:i + _STACK]
+                    out = _variances(ride, setup, (model, numeric, Y, wheelbase, part), f, V,
+                                     columns)
+                    for c in columns:
+                        rms[c][start + part] = np.sqrt(out[c][..., None] * gds)
+    weighted = {c: rms.pop(c, None) for c in ("weighted_acc_wk", "weighted_acc_we")}
+    ratio = {ride._wheel(o): rms[o] / loads[ride._wheel(o)][:, None, None]
+             for o in tyre_edges}
+    return RideBatch(model.name, checked.pset.name, V, labels, gds, rms,
+                     {o: model.outputs[o].unit for o in rms}, weighted["weighted_acc_wk"],
+                     weighted["weighted_acc_we"], ratio, loads,
+                     None if weighted["weighted_acc_wk"] is None else setup.comfort_output,
+                     failure == 0, failure)
+
+
+def _columns(setup):
+    """The spectra's rows: the outputs, then the Wk and We weighted accelerations."""
+    extra = [c for o, c in ((setup.comfort_output, "weighted_acc_wk"),
+                            (setup.pitch_output, "weighted_acc_we")) if o is not None]
+    return list(setup.outputs) + extra
+
+
+def _tyre_edges(model, setup):
+    """The graph edge of each tyre-force output, whose static force is its static load."""
+    edges = {}
+    for o in setup.tyres:
+        expr = model.outputs[o].expr
+        edge = next((e for e, th in model.eom.through.items() if sp.sympify(th) == expr), None)
+        if edge is not None:
+            edges[o] = edge
+    return edges
+
+
+def _unstable(lam):
+    """Rows with a pole that is unstable or undamped (the ride module's test)."""
+    scale = np.abs(lam).max(axis=-1, keepdims=True)
+    moving = np.abs(lam) > 1e-9 * scale
+    return np.any(moving & (lam.real >= -1e-9 * np.abs(lam)), axis=-1)
+
+
+def _grids(ride, lam, rows, base_grid, band_hz, ppd):
+    """``(rows, grid)`` groups: rows with no pole to refine share the plain log grid; each
+    other row gets its own grid (``ride_frequency_grid`` with its poles)."""
+    lo, hi = float(base_grid[0]), float(base_grid[-1])
+    step = np.log(10.0) / ppd
+    fd, gamma = np.abs(lam.imag) / (2 * np.pi), -lam.real / (2 * np.pi)
+    refine = ((lam.imag > 0) & (gamma > 0) & (fd > lo) & (fd < hi)
+              & ~(gamma > 4 * step * fd)).any(axis=-1)
+    plain = rows[~refine[rows]]
+    groups = [(plain, base_grid)] if plain.size else []
+    groups += [(np.array([r]), ride.ride_frequency_grid(band_hz, ppd, lam[r]))
+               for r in rows[refine[rows]]]
+    return groups
+
+
+def _residue_response(model, numeric, Y, lam, V, f, inputs, rows):
+    """Response (m, n_out, n_in, nf) of a stack of sets as poles and residues.
+
+    ``Z(s)^-1 = U (sI - Lambda)^-1 W^T`` with ``U = V[:n]`` and ``W^T = V^-1[:, n:] M^-1``
+    (the eigendecomposition of the state matrix ``A = V Lambda V^-1``), so the strictly
+    proper ``Q = Z^-1 (E0 + s E1)`` has residues ``rho_k = U_k W_k^T (E0 + lambda_k E1)`` and
+    an output ``y = (Yq + s Yqd + s^2 Yqdd) Q + D0 + s D1`` has residues
+    ``(Yq + lambda_k Yqd + lambda_k^2 Yqdd) rho_k`` plus the polynomial part ``P0 + s P1``
+    from ``U W^T = 0``, ``U Lambda W^T = M^-1`` and ``U Lambda^2 W^T = -M^-1 C M^-1``:
+    ``P0 = D0 + Yqd M^-1 E1 + Yqdd M^-1 (E0 - C M^-1 E1)``, ``P1 = D1 + Yqdd M^-1 E1``.
+    One product over all frequencies instead of a solve per frequency; the round-off is
+    ~cond(V) eps (the sets with cond(V) above the frequency module's limit are solved).
+    """
+    n = numeric.M.shape[-1]
+    M, C = numeric.M[rows], numeric.C[rows]
+    Minv = np.linalg.inv(M)
+    cols = [model.road_inputs.index(i) for i in inputs]
+    E0, E1 = numeric.E_road[rows][..., cols], numeric.E_road_vel[rows][..., cols]
+    D0, D1 = Y["road"][rows][..., cols], Y["road_vel"][rows][..., cols]
+    Yq, Yqd, Yqdd = Y["q"][rows], Y["qd"][rows], Y["qdd"][rows]
+    Vi = np.linalg.inv(V)
+    U, Wt = V[:, :n, :], Vi[:, :, n:] @ Minv  # (m, n, 2n), (m, 2n, n)
+    lr = lam[:, None, :]  # (m, 1, 2n)
+    coef = Yq @ U + lr * (Yqd @ U) + lr**2 * (Yqdd @ U)  # (m, n_out, 2n)
+    wE = Wt @ E0 + lam[:, :, None] * (Wt @ E1)  # (m, 2n, n_in)
+    residues = coef[:, :, None, :] * np.swapaxes(wE, -1, -2)[:, None, :, :]  # (m, o, i, 2n)
+    ME1 = Minv @ E1
+    P0 = D0 + Yqd @ ME1 + Yqdd @ (Minv @ (E0 - C @ ME1))
+    P1 = D1 + Yqdd @ ME1
+    s = 2j * np.pi * f
+    R = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, nf)
+    m, n_out, n_in = residues.shape[:3]
+    H = _complex_matmul(residues.reshape(m, n_out * n_in, 2 * n), R)
+    return H.reshape(m, n_out, n_in, f.size) + P0[..., None] + P1[..., None] * s
+
+
+def _complex_matmul(a, b):
+    """``a @ b`` for complex stacks as one real product ``[[ar, -ai], [ai, ar]] [br; bi]``:
+    OpenBLAS's complex kernel is ~40x slower than its real one on these thin shapes."""
+    k = a.shape[-2]
+    big = np.concatenate([np.concatenate([a.real, -a.imag], axis=-1),
+                          np.concatenate([a.imag, a.real], axis=-1)], axis=-2)
+    b = np.concatenate([b.real, b.imag], axis=-2)
+    # one BLAS call per set: numpy's stacked matmul does not call BLAS for stacks
+    out = np.stack([x @ y for x, y in zip(big, b, strict=True)])
+    return out[..., :k, :] + 1j * out[..., k:, :]
+
+
+def _wheelbase(model, numeric):
+    """Wheelbase [m] of every set of a chunk (None for one road input)."""
+    if model.wheelbase is None:
+        return None
+    from motovert.graph.linear import numeric_function
+
+    expr = sp.sympify(model.wheelbase)
+    symbols = sorted(expr.free_symbols, key=lambda x: x.name)
+    value = numeric_function(symbols, [expr])(*[numeric.values[x.name] for x in symbols])
+    return np.broadcast_to(value[..., 0], numeric.M.shape[:-2])
+
+
+def _stack_response(model, numeric, Y, setup, f, inputs, rows):
+    """Response (m, n_out, n_in, nf) of the chunk's ``rows`` on the grid ``f``."""
+    from motovert.frequency import _EIG_COND_LIMIT, Plant
+
+    M, C, K = numeric.M[rows], numeric.C[rows], numeric.K[rows]
+    n = M.shape[-1]
+    A = np.zeros((rows.size, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    Minv = np.linalg.inv(M)
+    A[:, n:, :n], A[:, n:, n:] = -Minv @ K, -Minv @ C
+    lam, V = np.linalg.eig(A)
+    H = _residue_response(model, numeric, Y, lam, V, f, inputs, rows)
+    bad = np.flatnonzero(~(np.linalg.cond(V) < _EIG_COND_LIMIT))
+    for j in bad:  # a nearly defective set: the frequency module's solve per frequency
+        one = {k: (v[rows[j]] if np.ndim(v) else v) for k, v in numeric.values.items()}
+        plant = Plant(model, {k: one[k] for k in model.schema})
+        H[j] = plant.response(f, inputs, setup.outputs)
+    return H
+
+
+def _variances(ride, setup, stack, f, V, columns):
+    """Variance per unit Gd(n0) (m, n_v) of every column for a stack of sets on grid f."""
+    from motovert.comfort import weighting_magnitude
+
+    model, numeric, Y, wheelbase, rows = stack
+    front, rear, single = setup.plant.roads
+    H = _stack_response(model, numeric, Y, setup, f,
+                        [front] if rear is None else [front, rear], rows)
+    m = H.shape[0]
+    A = np.abs(H[:, :, 0]) ** 2 + (0.0 if rear is None else np.abs(H[:, :, 1]) ** 2)
+    X = None if rear is None else H[:, :, 0] * np.conj(H[:, :, 1])
+    for output, weighting in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We")):
+        if output is None:
+            continue
+        k = setup.outputs.index(output)
+        w2 = weighting_magnitude(weighting, f) ** 2
+        A = np.concatenate([A, w2 * A[:, k:k + 1]], axis=1)
+        X = None if X is None else np.concatenate([X, w2 * X[:, k:k + 1]], axis=1)
+    g = setup.n0**setup.waviness * f ** (-setup.waviness)
+    if single.endswith("_vel"):
+        g = g * (2 * np.pi * f) ** 2
+    taus = (np.zeros((V.size, m)) if rear is None else
+            wheelbase[rows][None, :] / V[:, None])  # (n_v, m)
+    out = np.empty((m, V.size, len(columns)))
+    # sets with one delay share one call: their columns are stacked
+    for tau in np.unique(taus, axis=1).T:
+        same = np.flatnonzero(np.all(taus == tau[:, None], axis=0))
+        spectra = ride._Spectra(f, A[same].reshape(-1, f.size),
+                                None if X is None else X[same].reshape(-1, f.size), g, columns)
+        total, _, _ = ride._integrate(spectra, V, tau, setup.waviness)
+        out[same] = np.moveaxis(total.reshape(V.size, same.size, len(columns)), 1, 0)
+    return {c: out[..., k] for k, c in enumerate(columns)}
