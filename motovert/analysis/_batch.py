@@ -27,7 +27,8 @@ __all__ = ["FAILURES", "Samples", "check_samples", "chunk_bounds", "evaluate_chu
 
 #: Failure codes of a row (index into this tuple); 0 is a valid row.
 FAILURES = ("", "parameter out of its range", "too extreme for double precision",
-            "no result (the computation did not converge)")
+            "no result (the computation did not converge)",
+            "an unstable or undamped mode (no finite RMS)")
 
 #: Rows evaluated together: 20 000 sets of a four-coordinate model take ~20 MB of matrices
 #: and eigenvectors, large enough that numpy's per-call overhead is negligible.

@@ -174,17 +174,29 @@ def _name_width(coords):
 
 
 def _undamped(M, K):
-    """``w2`` (m, n) and M-orthonormal ``phi`` (m, n, n) by the Cholesky reduction."""
+    """``w2`` (m, n) and M-orthonormal ``phi`` (m, n, n) by the Cholesky reduction.
+
+    Decided per set, so a set's result does not depend on the others in its chunk: for a
+    diagonal M, the Cholesky factor is ``sqrt(diag M)`` and ``L^-1 K L^-T`` is K scaled by
+    ``1 / sqrt(m_i m_j)``.
+    """
+    n = M.shape[-1]
     d = np.einsum("...ii->...i", M)
-    if np.array_equal(M, d[..., :, None] * np.eye(M.shape[-1])):
-        # diagonal M: L = sqrt(diag M), L^-1 K L^-T is K scaled by 1/sqrt(m_i m_j)
-        s = 1.0 / np.sqrt(d)
-        w2, y = np.linalg.eigh(K * s[..., :, None] * s[..., None, :])
-        return w2, s[..., :, None] * y
-    L = np.linalg.cholesky(M)
-    A = np.swapaxes(np.linalg.solve(L, np.swapaxes(np.linalg.solve(L, K), -1, -2)), -1, -2)
-    w2, y = np.linalg.eigh((A + np.swapaxes(A, -1, -2)) / 2)
-    return w2, np.linalg.solve(np.swapaxes(L, -1, -2), y)
+    diagonal = np.all((M == 0) | np.eye(n, dtype=bool), axis=(-2, -1))
+    w2, phi = np.empty(M.shape[:-1]), np.empty(M.shape)
+    rows = np.flatnonzero(diagonal)
+    if rows.size:
+        s = 1.0 / np.sqrt(d[rows])
+        w2[rows], y = np.linalg.eigh(K[rows] * s[..., :, None] * s[..., None, :])
+        phi[rows] = s[..., :, None] * y
+    rows = np.flatnonzero(~diagonal)
+    if rows.size:
+        L = np.linalg.cholesky(M[rows])
+        A = np.swapaxes(np.linalg.solve(L, np.swapaxes(np.linalg.solve(L, K[rows]), -1, -2)),
+                        -1, -2)
+        w2[rows], y = np.linalg.eigh((A + np.swapaxes(A, -1, -2)) / 2)
+        phi[rows] = np.linalg.solve(np.swapaxes(L, -1, -2), y)
+    return w2, phi
 
 
 def _state_eigenvalues(M, C, K):

@@ -36,8 +36,8 @@ __all__ = ["RideBatch", "ride_batch"]
 #: stack of 32 four-coordinate sets with 14 outputs and two road inputs holds ~60 MB of
 #: responses and ~30 MB of dynamic-stiffness matrices.
 _STACK = 32
-#: Failure code of a set with an unstable or undamped mode (appended to FAILURES below).
-_UNSTABLE = 4
+#: Failure code of a set with an unstable or undamped mode.
+_UNSTABLE = FAILURES.index("an unstable or undamped mode (no finite RMS)")
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ class RideBatch:
     valid: np.ndarray
     failure: np.ndarray
 
-    FAILURES = (*FAILURES, "an unstable or undamped mode (no finite RMS)")
+    FAILURES = FAILURES
 
     def __len__(self):
         return int(self.valid.size)

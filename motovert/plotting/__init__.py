@@ -21,8 +21,9 @@ from motovert.plotting.modal import (
 )
 from motovert.plotting.ride import psd_plot, sweep_plot
 from motovert.plotting.simulate import simulation_plot
+from motovert.plotting.study import study_histograms, study_scatter
 
 __all__ = ["bump_plot", "comparison_plot", "pole_plot", "rms_plot", "transmissibility_plot",
            "bode_plot", "circular_layout", "graph_plot", "mode_shape_plot", "psd_plot",
            "simulation_plot", "sweep_plot", "wrap_degrees", "mode_shape_vehicle_plot",
-           "pole_map_plot", "vehicle_geometry"]
+           "pole_map_plot", "vehicle_geometry", "study_histograms", "study_scatter"]
