@@ -51,7 +51,10 @@ def study_histograms(result, metrics=None, *, bins=40, fig=None):
     names = _metric_names(result, metrics)
     cols = min(3, len(names))
     rows = math.ceil(len(names) / cols)
-    fig = fig or plt.figure(figsize=(4.0 * cols, 2.8 * rows), layout="constrained")
+    # fixed margins: a constrained layout of many panels costs seconds to draw
+    fig = fig or plt.figure(figsize=(4.0 * cols, 2.8 * rows))
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.08, top=1 - 0.35 / rows, hspace=0.5,
+                        wspace=0.3)
     summary = result.summary()
     for k, name in enumerate(names):
         ax = fig.add_subplot(rows, cols, k + 1)
