@@ -1,1 +1,2 @@
-"""Analyses on a built model: modes, frequency response, random-road ride, comfort, batches and sensitivities."""
+"""Analyses on a built model: modes, frequency response, random-road ride, comfort, batches
+and sensitivities."""

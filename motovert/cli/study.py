@@ -140,7 +140,7 @@ class _client:
                                  f"{self.args.scheduler!r}: {exc}") from None
         else:
             self.cluster = LocalCluster(n_workers=self.args.workers, threads_per_worker=1,
-                                        processes=True, dashboard_address=None)
+                                        processes=True, dashboard_address=":0")
             self.client = Client(self.cluster)
         return self.client
 

@@ -174,7 +174,10 @@ def run_chunk(task):
 
     model = as_model(task["model"])
     start, stop, keys = task["start"], task["stop"], task["keys"]
-    u = uniform_chunk(task["method"], len(keys), task["seed"], start, stop, task["design"])
+    if task["method"] == "lhs":  # the task carries its own rows of the design
+        u = uniform_chunk("lhs", len(keys), task["seed"], 0, stop - start, task["design"])
+    else:
+        u = uniform_chunk(task["method"], len(keys), task["seed"], start, stop)
     inputs = {k: task["vary"][k].ppf(u[:, j]) for j, k in enumerate(keys)}
     out, failure = {}, np.zeros(stop - start, np.int8)
     if "modes" in task["metrics"]:
