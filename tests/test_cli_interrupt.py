@@ -34,12 +34,15 @@ RUNS = [
     (["simulate", "--road", "bump", "--out", "run.csv"], 0.0),
     (["active", "--controller", "hinf", "--out", "cmp.png"], 0.0),
     (["report", "--out", "r"], 0.0),
+    (["study", "--samples", "100", "--vary", "k_sf=normal:20000:1500", "--out", "h.png"], 0.0),
     (["bode", "--points", "20000", "--out", "bode.png"], 2.0),
     (["ride", "--points-per-decade", "20000", "--out", "psd.png"], 2.0),
     (["simulate", "--road", "iso", "--nonlinear", "--duration", "300", "--out", "run.csv"],
      2.0),
     (["active", "--controller", "hinf", "--out", "cmp.png"], 2.0),
     (["report", "--out", "r"], "progress"),
+    (["study", "--samples", "2000000", "--vary", "k_sf=normal:20000:1500", "--out", "h.png"],
+     2.0),
 ]
 
 pytestmark = pytest.mark.skipif(not Path("/proc/self/maps").exists(),

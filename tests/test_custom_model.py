@@ -216,6 +216,7 @@ ARGS = {
     "ride": ["--road-class", "C", "--speed", "20"],
     "simulate": ["--road", "bump", "--duration", "1.0"],
     "active": ["--controller", "skyhook"],
+    "study": ["--samples", "8", "--vary", "m_s=normal:230:10", "--metrics", "modes,ride"],
 }
 
 

@@ -215,6 +215,22 @@ CASES = [
     (P + ["--speed", "abc"], 2, "forward speed V must be a number"),
     (P + ["--params", "{tmp}/missing.toml"], 2, "does not exist"),
     (P + ["--params", "nosuch"], 2, "unknown quarter_car parameter set 'nosuch'"),
+    # study
+    (["study"], 2, "the following arguments are required: --samples, --vary"),
+    (["study", "--samples", "0", "--vary", "k_sf=normal:1:2"], 2,
+     "number of samples must be >= 1 [-], got 0"),
+    (["study", "--samples", "9", "--vary", "k_sf=normal:1:0"], 2,
+     "distribution 'normal:1:0' of k_sf (form normal:MEAN:STD): STD must be > 0, got 0"),
+    (["study", "--samples", "9", "--vary", "k_sf=normal:1:2", "--method", "halton"], 2,
+     "unknown sampling method (--method) 'halton'; valid: 'random', 'lhs', 'sobol'"),
+    (["study", "--samples", "9", "--vary", "k_sf=normal:1:2", "--road-class", "Z"], 2,
+     "unknown ISO 8608 road class 'Z'"),
+    (["study", "--samples", "9", "--vary", "k_sf=normal:1:2", "--seed", "-1"], 2,
+     "seed must be >= 0 [-], got -1"),
+    (["study", "--samples", "1e12", "--vary", "k_sf=normal:1:2"], 2,
+     "more than --max-memory 2048 MiB"),
+    (["study", "--samples", "9", "--vary", "m_s=uniform:-2:-1"], 2,
+     "sprung mass m_s must be > 0 [kg], but uniform:-2:-1 gives no such value"),
 ]
 
 

@@ -94,7 +94,8 @@ def run(args):
         SECONDS_PER_SAMPLE[g] for g in groups)
     check_budget(args, f"a study of {n} samples ({', '.join(groups)})",
                  nbytes=n * BYTES_PER_METRIC, seconds=seconds,
-                 advice="use fewer --samples, or a cluster (--workers, --scheduler)")
+                 advice="use fewer --samples (the time, not the memory, of a local run "
+                        "shrinks with --workers or --scheduler)")
 
     from motovert.models import get_model
     from motovert.study import run_study
