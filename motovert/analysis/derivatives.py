@@ -69,7 +69,7 @@ def check_equilibrium_reference(model, numeric):
                          f"by {sag:.3g} m or rad from its reference configuration")
 
 
-def model_derivatives(model, values, outputs):
+def model_derivatives(model, values, outputs, wrt=None):
     """Matrices, output rows, static output values and wheelbase with their derivatives.
 
     Parameters
@@ -79,33 +79,35 @@ def model_derivatives(model, values, outputs):
         Every schema parameter [SI] (gravity is the model's own).
     outputs : sequence of str
         Output names whose linearised rows are wanted.
+    wrt : sequence of str, optional
+        Parameters to differentiate by (default every schema key).
 
     Returns
     -------
     MatrixDerivatives
     """
     outputs = tuple(outputs)
-    fn, keys, shapes, args, params = _compiled(model, outputs)
+    wrt = tuple(model.schema if wrt is None else wrt)
+    unknown = [p for p in wrt if p not in model.schema]
+    if unknown:
+        raise InputError(f"unknown {model.name} parameter(s) {', '.join(map(repr, unknown))}; "
+                         f"valid: {', '.join(model.schema)}")
+    fn, keys, shapes, args = _compiled(model, outputs, wrt)
     given = {**values, **({"g": model.gravity} if "g" in args else {})}
     flat = fn(*[float(given[a]) for a in args])
     value, deriv, start = {}, {}, 0
     for key, shape in zip(keys, shapes, strict=True):
         size = int(np.prod(shape))
-        block = flat[start:start + size * (1 + len(params))].reshape((1 + len(params),) + shape)
+        block = flat[start:start + size * (1 + len(wrt))].reshape((1 + len(wrt),) + shape)
         value[key], deriv[key] = block[0], block[1:]
-        start += size * (1 + len(params))
-    return MatrixDerivatives(list(params), {p: float(values[p]) for p in params}, value, deriv,
+        start += size * (1 + len(wrt))
+    return MatrixDerivatives(list(wrt), {p: float(values[p]) for p in wrt}, value, deriv,
                              list(outputs))
 
 
-@lru_cache(maxsize=32)
-def _compiled(model, outputs):
-    """One numpy function returning every entry and its derivatives (cached per model)."""
+def _blocks(model, outputs):
+    """The symbolic matrices, output rows, static output values and wheelbase."""
     lin = model.linear
-    symbols = list(lin.eom.parameters)
-    args = [s.name for s in symbols]
-    params = [k for k in model.schema if k in args]
-    wrt = [sp.Symbol(p) for p in params]
     blocks = {name: sp.Matrix(getattr(lin, name)) for name in _MATRICES}
     signals = lin.eom.signals
     at_rest = {x: 0 for key in ("q", "qd", "qdd", "road", "road_vel", "force")
@@ -120,17 +122,32 @@ def _compiled(model, outputs):
     blocks["static"] = sp.Matrix(static) if static else sp.zeros(0, 1)
     wb = model.wheelbase
     blocks["wheelbase"] = sp.Matrix([[sp.nan if wb is None else sp.sympify(wb)]])
+    return blocks
+
+
+@lru_cache(maxsize=32)
+def _compiled(model, outputs, wrt):
+    """One numpy function returning every entry and its derivatives (cached per model)."""
+    symbols = list(model.linear.eom.parameters)
+    args = [s.name for s in symbols]
+    wrt = [sp.Symbol(p) for p in wrt]
     keys, shapes, entries = [], [], []
-    for key, matrix in blocks.items():
+    for key, matrix in _blocks(model, outputs).items():
         keys.append(key)
         shapes.append(matrix.shape)
-        entries += list(matrix)
-        for p in wrt:
-            entries += list(matrix.diff(p))
-    # one flat list with common subexpressions shared: a parameter set is one call
-    fn = sp.lambdify(symbols, [sp.sympify(e) for e in entries], modules="numpy", cse=True)
+        flat = [sp.sympify(e) for e in matrix]
+        entries += flat
+        for p in wrt:  # entry by entry: most entries are constants or free of p
+            entries += [e.diff(p) if p in e.free_symbols else sp.S.Zero for e in flat]
+    numbers = np.array([float(e) if e.is_number else 0.0 for e in entries])
+    where = [i for i, e in enumerate(entries) if not e.is_number]
+    # one function with common subexpressions shared, for the symbolic entries only
+    fn = sp.lambdify(symbols, [entries[i] for i in where], modules="numpy", cse=True)
 
     def evaluate(*vals):
-        return np.asarray(fn(*vals), dtype=float).ravel()
+        out = numbers.copy()
+        if where:
+            out[where] = fn(*vals)
+        return out
 
-    return evaluate, keys, shapes, args, params
+    return evaluate, keys, shapes, args

@@ -95,12 +95,22 @@ def _flat(parts):
 
 
 def block(rows):
-    """``np.block`` of a nested list of Duals and plain arrays."""
+    """``np.block`` of a nested list (rows of blocks) of Duals and plain 2-D arrays."""
     n = _n(rows)
     rows = [[_lift(x, n) for x in row] for row in rows]
-    return Dual(np.block([[x.v for x in row] for row in rows]),
-                np.concatenate([np.concatenate([x.d for x in row], axis=-1) for row in rows],
-                               axis=-2))
+    heights = [row[0].v.shape[0] for row in rows]
+    widths = [x.v.shape[1] for x in rows[0]]
+    v = np.empty((sum(heights), sum(widths)))
+    d = np.empty((n, sum(heights), sum(widths)))
+    r = 0
+    for row, h in zip(rows, heights, strict=True):
+        c = 0
+        for x, w in zip(row, widths, strict=True):
+            v[r:r + h, c:c + w] = x.v
+            d[:, r:r + h, c:c + w] = x.d
+            c += w
+        r += h
+    return Dual(v, d)
 
 
 def hstack(parts):

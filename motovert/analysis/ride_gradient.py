@@ -100,7 +100,8 @@ def _unit_pade(order):
 
 
 def _lyapunov_solver(A):
-    """``Q -> X`` with ``A X + X A' + Q = 0``: one real Schur form for many right sides."""
+    """(``Q -> X`` with ``A X + X A' + Q = 0``, eigenvalues of A): one real Schur form
+    ``A = U T U'`` serves every right side (LAPACK trsyl on ``T Y + Y T' = -U' Q U``)."""
     T, U = sla.schur(A, output="real")
     trsyl = sla.get_lapack_funcs("trsyl", (T,))
 
@@ -111,7 +112,22 @@ def _lyapunov_solver(A):
         X = U @ (Y * scale) @ U.T  # info 1: perturbed eigenvalues, still the best solution
         return (X + X.T) / 2
 
-    return solve
+    return solve, _quasi_triangular_eigenvalues(T)
+
+
+def _quasi_triangular_eigenvalues(T):
+    """Eigenvalues of a real Schur form: its 1 x 1 and 2 x 2 diagonal blocks."""
+    lam, i, n = [], 0, T.shape[0]
+    while i < n:
+        if i + 1 < n and T[i + 1, i] != 0:
+            a, b, c, d = T[i, i], T[i, i + 1], T[i + 1, i], T[i + 1, i + 1]
+            root = np.sqrt(complex(((a - d) / 2) ** 2 + b * c))
+            lam += [(a + d) / 2 + root, (a + d) / 2 - root]
+            i += 2
+        else:
+            lam.append(complex(T[i, i]))
+            i += 1
+    return np.array(lam)
 
 
 class RideGradient:
@@ -165,12 +181,11 @@ class RideGradient:
         -------
         RideMetrics
         """
-        md = model_derivatives(self.model, values, self.outputs)
         wrt = list(wrt)
-        idx = [md.params.index(p) for p in wrt]
+        md = model_derivatives(self.model, values, self.outputs, wrt)
 
         def d(key):
-            return dual.Dual(md.value[key], md.deriv[key][idx])
+            return dual.Dual(md.value[key], md.deriv[key])
 
         M, Cm, K, Er, Ev = (d(k) for k in ("M", "C", "K", "E_road", "E_road_vel"))
         n = M.shape[0]
@@ -247,7 +262,7 @@ class RideGradient:
 
     def _variances(self, A, B, C, D):
         """Variances of the velocity-driven outputs and their derivatives, (n_out,)."""
-        poles = np.linalg.eigvals(A.v)
+        solve, poles = _lyapunov_solver(A.v)
         if np.any(poles.real >= -1e-9 * np.abs(poles)):
             lam = poles[np.argmax(poles.real)]
             raise UnstableSystemError(f"{self.model.name} has an unstable or undamped mode "
@@ -262,7 +277,6 @@ class RideGradient:
             raise InputError(f"{self.model.name}: output {self.plain[bad[0]]} follows the "
                              "road at low frequency (static gain not zero): no finite RMS")
         W = self.intensity
-        solve = _lyapunov_solver(A.v)
         P = solve(W * (B.v @ B.v.T))
         var = np.einsum("ij,jk,ik->i", Cv.v, P, Cv.v)
         dvar = np.empty((A.d.shape[0], var.size))
