@@ -235,8 +235,8 @@ def _strokes(model, gradient, stroke_front, stroke_rear):
             check_positive(value, f"stroke_{end}", "m", label="usable suspension stroke",
                            error=InputError)
     if stroke_rear is not None and "travel_rear" not in gradient.travels:
-        raise InputError(f"stroke_rear does not apply to {model.name}: it has one suspension "
-                         "(give stroke_front)")
+        raise InputError(f"a rear stroke (stroke_rear, --stroke-rear) does not apply to "
+                         f"{model.name}: it has one suspension (give the front stroke)")
     ends = {"travel_front": "front", "travel_rear": "rear", "travel": "front"}
     out = {}
     for o in gradient.travels:
@@ -394,13 +394,13 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
     model = as_model(model)
     pset = model.params(params)
     values = pset.to_dict()
-    vary = _check_vary(model, vary)
-    box_p = _check_bounds(model, vary, values, bounds)
-    n_points = check_count(n_points, "n_points", 2)
     gradient = RideGradient(model, road_class, speed)
     if not gradient.tyres:
         raise InputError(f"{model.name} has no tyres (no tire_force outputs): the objective "
                          "tire_load_ratio is not defined for it")
+    vary = _check_vary(model, vary)
+    box_p = _check_bounds(model, vary, values, bounds)
+    n_points = check_count(n_points, "n_points", 2)
     strokes = _strokes(model, gradient, stroke_front, stroke_rear)
     gradient.check(values)
     for corner in ({k: lo for k, (lo, _) in box_p.items()},
