@@ -181,3 +181,32 @@ def test_cli_hostile(capsys, argv, message):
     assert main(["tune", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_report_section_shows_a_front_that_ride_reproduces():
+    from html_checks import Page, number, problems
+
+    from motovert.report.sections import SECTIONS, Context
+    from motovert.report.tuning_section import REPORT_POINTS, tuning
+
+    assert "tuning" in [anchor for anchor, _, _ in SECTIONS]
+    model = get_model("quarter_car")
+    ctx = Context(model, model.params())
+    html, data = tuning(ctx)
+    assert data["applicable"] and len(data["pareto"]) <= REPORT_POINTS + 1
+    page = Page(f"<html><body>{html}</body></html>")
+    names, units, _ = page.table("tuning")
+    assert units[:3] == ["", "[m/s^2]", "[-]"]
+    for label, point in [("baseline", data["baseline"]), ("recommended", data["recommended"])]:
+        row = page.row("tuning", label)
+        direct = ride_response("quarter_car", point["params"], road_class="C", speed=20.0)
+        # the printed 4 significant digits of a_w and the ratio against the ride itself
+        assert number(row["a_w Wk"]["text"]) == pytest.approx(direct.weighted_acc_wk,
+                                                              rel=5e-4)
+        assert number(row["max sigma_F/F_static"]["text"]) == pytest.approx(
+            direct.tire_load_ratio["wheel"], rel=5e-4)
+    assert not problems(f"<html lang='en'><head><title>t</title></head><body>{html}"
+                        "</body></html>")
+    assert any(item[0] == "tuning" for item in ctx.summary)
+    html, data = tuning(Context(get_model("half_car"), get_model("half_car").params()))
+    assert not data["applicable"] and "no tyres" in html

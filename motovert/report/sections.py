@@ -274,6 +274,7 @@ def bode(ctx):
 def _registry():
     from motovert.report import analysis_sections as more
     from motovert.report.rider_section import rider
+    from motovert.report.tuning_section import tuning
 
     return [
         ("parameters", "Parameters", parameters),
@@ -285,6 +286,7 @@ def _registry():
         ("bump", "Bump response", more.bump),
         ("rider", "The rider: seat against centre of mass", rider),
         ("active", "Passive against active suspension", more.active),
+        ("tuning", "Setup tuning: comfort against road holding", tuning),
     ]
 
 
