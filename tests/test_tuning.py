@@ -127,6 +127,9 @@ def test_points_carry_every_model_key(bike):
     ({"stroke_rear": float("nan")}, r"stroke_rear must be finite \[m\], got nan"),
     ({"vary": ["c_tf"]}, r"c_tf is 0 \[N s/m\]: the default bounds scale it"),
     ({"n_points": 1}, r"n_points"),
+    ({"vary": []}, r"give at least one motorcycle parameter to vary"),
+    ({"bounds": [("k_sf", 1, 2)]}, r"bounds must be a mapping"),
+    ({"bounds": {"k_sf": 5.0}}, r"bounds of k_sf must be a pair \(LO, HI\) \[N/m\]"),
 ])
 def test_hostile_api(kwargs, message):
     with pytest.raises(InputError, match=message):

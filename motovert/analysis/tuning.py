@@ -23,14 +23,17 @@ for ``eps`` evenly spaced between the two anchors: the comfort optimum and the g
 optimum (``min t`` s.t. every wheel's ``ln ratio <= t``, then the best comfort at that
 grip).  One more point improves on the baseline in both objectives when the baseline
 is feasible and inside the bounds (``min a_w`` s.t. every wheel's ratio at most the
-baseline's, started from the baseline).  Points that failed, violate a constraint or
-are dominated are dropped.
+baseline's, started from the baseline; should the solver find nothing better, the
+baseline itself joins the front).  Points that violate a constraint or are dominated
+are dropped (a solver that stops early still returns a feasible setup, which then
+has to survive the dominance test).
 
 Recommended setup (:data:`RULE`): among the front's points no worse than the baseline
 on both objectives (all points when the baseline is infeasible), the one closest to
 the ideal point in objectives scaled to the front's range: the knee of the trade-off.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,6 +43,7 @@ from motovert._validate import check_count, check_positive, check_real, name_lis
 from motovert.analysis.ride_gradient import PADE_ORDER_MIN, RideGradient
 from motovert.errors import InputError
 from motovert.lti import pade_order_for
+from motovert.ride import LIFT_OFF_LOAD_RATIO
 
 __all__ = ["TuneResult", "tune", "OBJECTIVES", "DEFAULT_VARY", "DEFAULT_STROKES_M",
            "DEFAULT_BOUND_FACTORS", "RULE", "parse_bounds"]
@@ -141,6 +145,10 @@ class TuneResult:
             lines.append("  (the baseline breaks the travel constraint)")
         lines += [line(f"pareto {i + 1}", p) for i, p in enumerate(self.pareto)]
         lines += [line("recommended", self.recommended), f"rule: {self.rule}"]
+        if self.recommended["tire_load_ratio"] >= LIFT_OFF_LOAD_RATIO:
+            lines.append("WARNING: a tyre-load ratio >= 1/3 means the tyre lifts off now and "
+                         "then; the linear ride does not hold there: check the setup with "
+                         "motovert simulate --nonlinear")
         return "\n".join(lines)
 
     __str__ = table
@@ -185,6 +193,9 @@ def _check_vary(model, vary):
             raise InputError(f"give the parameters of {model.name} to vary (vary=...); "
                              f"keys: {', '.join(model.schema)}")
     vary = name_list(vary, "varied parameter")
+    if not vary:
+        raise InputError(f"give at least one {model.name} parameter to vary; keys: "
+                         f"{', '.join(model.schema)}")
     unknown = [k for k in vary if k not in model.schema]
     if unknown:
         raise InputError(f"unknown {model.name} parameter(s) to vary: "
@@ -195,6 +206,9 @@ def _check_vary(model, vary):
 
 
 def _check_bounds(model, vary, values, bounds):
+    if bounds is not None and not isinstance(bounds, Mapping):
+        raise InputError(f"bounds must be a mapping {{KEY: (LO, HI)}}, got "
+                         f"{type(bounds).__name__} {bounds!r:.60}")
     bounds = dict(bounds or {})
     extra = [k for k in bounds if k not in vary]
     if extra:
@@ -434,6 +448,9 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
             problem, x_base, box, travel + problem.ratio_constraints(
                 np.log(baseline["tire_load_ratio"]))))
     points = [problem.point(x) for x in solutions if problem.feasible(x)]
+    if baseline_feasible and inside and not any(
+            all(p[k] <= baseline[k] for k in OBJECTIVES) for p in points):
+        points.append(baseline)  # nothing better found: the baseline is the recommendation
     if not points:
         raise InputError(f"no setup of {', '.join(vary)} within the bounds keeps 3 sigma of "
                          f"the travel within the stroke ({_stroke_text(strokes)}) on road "
