@@ -174,3 +174,39 @@ def test_cli_hostile(capsys, argv, message):
     assert main(["sensitivity", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_quarter_car_ride_against_the_closed_form_lyapunov_solution():
+    # An independent derivation: the quarter car written by hand in relative coordinates
+    # (travel, tyre deflection, the two velocities) on white road velocity of intensity
+    # W, its Lyapunov equation solved by sympy.  The travel variance is the classical
+    # W (m_s + m_u) / (2 c_s) (Gobbi & Mastinu, J. Sound Vib. 245, 2001): elasticities
+    # m_s / (2 (m_s + m_u)), m_u / (2 (m_s + m_u)), -1/2, and 0 for both springs.
+    import sympy as sp
+
+    from motovert.road import gd_n0, white_velocity_intensity
+
+    ms, mu, ks, cs, kt, W = sp.symbols("m_s m_u k_s c_s k_t W", positive=True)
+    A = sp.Matrix([[0, 0, 1, -1], [0, 0, 0, 1], [-ks / ms, 0, -cs / ms, cs / ms],
+                   [ks / mu, -kt / mu, cs / mu, -cs / mu]])
+    B = sp.Matrix([0, -1, 0, 0])
+    P = sp.Matrix(4, 4, lambda i, j: sp.Symbol(f"p{min(i, j)}{max(i, j)}"))
+    sol = sp.solve(list(A * P + P * A.T + W * B * B.T), sorted(P.free_symbols, key=str),
+                   dict=True)[0]
+    travel_var, deflection_var = sol[sp.Symbol("p00")], sol[sp.Symbol("p11")]
+    assert sp.cancel(travel_var - W * (ms + mu) / (2 * cs)) == 0
+    model = get_model("quarter_car")
+    values = model.params().to_dict()
+    g = model.gravity
+    metrics = {"travel": sp.sqrt(travel_var),
+               "tire_load_ratio": kt * sp.sqrt(deflection_var) / ((ms + mu) * g)}
+    symbols = {"m_s": ms, "m_u": mu, "k_s": ks, "c_s": cs, "k_t": kt}
+    point = {x: values[k] for k, x in symbols.items()}
+    point[W] = white_velocity_intensity(gd_n0("C"), 20.0)
+    s = sensitivity(model)
+    for name, expr in metrics.items():
+        # exact on both sides: only round-off separates them
+        assert s.values["ride"][name] == pytest.approx(float(expr.subs(point)), rel=1e-10)
+        for p, x in symbols.items():
+            closed = float((sp.diff(expr, x) * x / expr).subs(point))
+            assert s.ride[name][p] == pytest.approx(closed, rel=1e-9, abs=1e-12), (name, p)
