@@ -213,3 +213,18 @@ def test_report_section_shows_a_front_that_ride_reproduces():
     assert any(item[0] == "tuning" for item in ctx.summary)
     html, data = tuning(Context(get_model("half_car"), get_model("half_car").params()))
     assert not data["applicable"] and "no tyres" in html
+
+
+def test_tuning_benchmark_runs_and_its_routes_agree():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "tuning.py"
+    spec = importlib.util.spec_from_file_location("benchmark_tuning", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    row = bench.gradient_benchmark(repeat=1, model_name="quarter_car", vary=("k_s", "c_s"))
+    # analytic against central differences (h = 1e-4) of the Lyapunov metrics and of the
+    # spectral ride: truncation ~1e-8, the spectral quadrature's smooth error ~1e-6
+    assert row["max_rel_disagreement"] < 1e-4
+    assert all(t[0] >= 0 for k, t in row.items() if k != "max_rel_disagreement")
