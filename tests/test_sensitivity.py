@@ -210,3 +210,17 @@ def test_quarter_car_ride_against_the_closed_form_lyapunov_solution():
         for p, x in symbols.items():
             closed = float((sp.diff(expr, x) * x / expr).subs(point))
             assert s.ride[name][p] == pytest.approx(closed, rel=1e-9, abs=1e-12), (name, p)
+
+
+def test_nan_parameter_and_missing_comfort_point_are_refused():
+    from motovert.errors import ParameterError
+
+    values = {**get_model("quarter_car").params().to_dict(), "k_s": float("nan")}
+    with pytest.raises(ParameterError, match=r"k_s must be finite \[N/m\], got nan"):
+        sensitivity("quarter_car", values)
+    from types import SimpleNamespace
+
+    # a model naming a comfort point it does not have
+    stub = SimpleNamespace(name="stub", outputs={"acc_s": None}, comfort_point="acc_r")
+    with pytest.raises(InputError, match=r"stub has no output 'acc_r' \(the comfort point"):
+        RideGradient(stub)

@@ -152,6 +152,9 @@ class RideGradient:
         self.gd_n0 = float(iso8608.gd_n0(self.road_class, "mean"))
         self.intensity = float(iso8608.white_velocity_intensity(self.gd_n0, self.speed))
         self.comfort = comfort_point_of(model)
+        if self.comfort not in model.outputs:
+            raise InputError(f"{model.name} has no output {self.comfort!r} (the comfort "
+                             "point, a vertical acceleration [m/s^2]) for weighted_acc_wk")
         self.travels = travel_outputs(model)
         self.tyres = tyre_outputs(model)
         self.plain = self.travels + list(self.tyres.values())
