@@ -34,11 +34,14 @@ RUNS = [
     (["simulate", "--road", "bump", "--out", "run.csv"], 0.0),
     (["active", "--controller", "hinf", "--out", "cmp.png"], 0.0),
     (["report", "--out", "r"], 0.0),
+    (["sensitivity", "--out", "s.png"], 0.0),
+    (["tune", "--out", "t.png"], 0.0),
     (["bode", "--points", "20000", "--out", "bode.png"], 2.0),
     (["ride", "--points-per-decade", "20000", "--out", "psd.png"], 2.0),
     (["simulate", "--road", "iso", "--nonlinear", "--duration", "300", "--out", "run.csv"],
      2.0),
     (["active", "--controller", "hinf", "--out", "cmp.png"], 2.0),
+    (["tune", "--out", "t.png"], 2.0),
     (["report", "--out", "r"], "progress"),
 ]
 

@@ -216,16 +216,23 @@ ARGS = {
     "ride": ["--road-class", "C", "--speed", "20"],
     "simulate": ["--road", "bump", "--duration", "1.0"],
     "active": ["--controller", "skyhook"],
+    "sensitivity": [],
 }
 
 
-@pytest.mark.parametrize("command", [c for c in SUBCOMMANDS if c != "report"])
+@pytest.mark.parametrize("command", [c for c in SUBCOMMANDS if c not in ("report", "tune")])
 def test_every_subcommand_takes_the_graph_file(command, capsys):
     assert command in ARGS, f"add the new subcommand {command!r} to this test"
     status = main([command, "--model", str(FILE), *ARGS[command], "--json"])
     captured = capsys.readouterr()
     assert status == 0, captured.err
     json.loads(captured.out)  # valid JSON: the model ran through
+
+
+def test_tune_refuses_a_graph_file_without_tyres(capsys):
+    # the trailer stands on springs, not tyres: tune's tire_load_ratio is undefined for it
+    assert main(["tune", "--model", str(FILE), "--json"]) == 2
+    assert "bounce_pitch_trailer has no tyres" in capsys.readouterr().err
 
 
 def test_the_report_of_a_graph_file(tmp_path, capsys):

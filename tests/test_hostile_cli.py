@@ -215,6 +215,19 @@ CASES = [
     (P + ["--speed", "abc"], 2, "forward speed V must be a number"),
     (P + ["--params", "{tmp}/missing.toml"], 2, "does not exist"),
     (P + ["--params", "nosuch"], 2, "unknown quarter_car parameter set 'nosuch'"),
+    # sensitivity
+    (["sensitivity", "--speed", "0"], 2, "forward speed V must be > 0 [m/s], got 0.0"),
+    (["sensitivity", "--road-class", "Z"], 2, "unknown ISO 8608 road class 'Z'"),
+    (["sensitivity", "--params", "{tmp}/nan.toml"], 2, "k_sf"),
+    (["sensitivity", "--out", "s.txt"], 2, "unknown figure type '.txt'"),
+    # tune
+    (["tune", "--vary", "k_sf,k_xx"], 2, "unknown motorcycle parameter(s) to vary: 'k_xx'"),
+    (["tune", "--bounds", "k_sf=3e4:2e4"], 2, "bounds of k_sf must have LO < HI [N/m]"),
+    (["tune", "--bounds", "k_sf=nan:3e4"], 2, "lower bound of k_sf must be finite [N/m]"),
+    (["tune", "--stroke-front", "-0.1"], 2, "usable front stroke must be > 0 [m], got -0.1"),
+    (["tune", "--stroke-rear", "nan"], 2, "usable rear stroke must be finite [m], got nan"),
+    (["tune", "--params", "{tmp}/neg.toml"], 2, "sprung mass m_s must be > 0 [kg]"),
+    (["tune", "--model", "half_car"], 2, "half_car has no tyres"),
 ]
 
 
