@@ -106,6 +106,7 @@ def test_points_carry_every_model_key(bike):
         assert set(p["params"]) == keys
         assert set(p) == {"params", "weighted_acc_wk", "tire_load_ratio",
                           "travel_3sigma_front", "travel_3sigma_rear"}
+    assert bike.baseline["params"] == get_model("motorcycle").params().to_dict()
     # what is not varied stays as given
     assert bike.recommended["params"]["m_s"] == bike.baseline["params"]["m_s"]
     assert bike.bounds == {"k_sf": (1e4, 4e4), "k_sr": (1.2e4, 4.8e4),

@@ -266,10 +266,13 @@ class _Problem:
     def __init__(self, gradient, values, vary, strokes):
         self.gradient, self.values, self.vary, self.strokes = gradient, values, vary, strokes
         self.wheels = [f"tire_load_ratio_{w}" for w in gradient.tyres]
+        self.x_base = np.log([values[k] for k in vary])
         self._cache = {}
 
     def params(self, x):
-        return {**self.values, **dict(zip(self.vary, np.exp(x), strict=True))}
+        """Every parameter at ``x`` (a baseline coordinate keeps its value exactly)."""
+        return {**self.values, **{k: self.values[k] if xi == xb else float(np.exp(xi))
+                                  for k, xi, xb in zip(self.vary, x, self.x_base, strict=True)}}
 
     def __call__(self, x):
         """{name: (ln value, d ln value / dx)} of a_w, each wheel's ratio and travel."""
@@ -424,7 +427,7 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
                             pade_order=_pade_order(model, gradient, values, box_p))
     problem = _Problem(gradient, values, vary, strokes)
     box = [tuple(np.log(box_p[k])) for k in vary]
-    x_base = np.log([values[k] for k in vary])
+    x_base = problem.x_base
     x0 = np.clip(x_base, [b[0] for b in box], [b[1] for b in box])
     baseline = problem.point(x_base)
     baseline_feasible = problem.feasible(x_base)
