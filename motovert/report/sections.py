@@ -206,6 +206,7 @@ def equations(ctx):
 
 def modes(ctx):
     from motovert.modal import modal_analysis
+    from motovert.plotting.bike import bike_side_view_plot, can_draw_bike, mode_shape_bike_plot
     from motovert.plotting.modal import mode_shape_vehicle_plot, pole_map_plot, vehicle_geometry
 
     result = modal_analysis(ctx.model, ctx.params)
@@ -221,10 +222,18 @@ def modes(ctx):
     html += table([Column("mode"), *(Column(c, units[c]) for c in result.coordinates)],
                   shape_rows, caption="undamped mode shapes (largest component +1)",
                   table_id="mode-shapes")
-    geometry = vehicle_geometry(ctx.model, ctx.params)
-    html += figure(mode_shape_vehicle_plot(result, geometry),
-                   "mode shapes drawn on the vehicle (side view, deformation scaled)",
-                   alt="side views of the vehicle deformed in each mode")
+    if can_draw_bike(result, ctx.params):  # a bike with a frame, fork and swingarm geometry
+        html += figure(bike_side_view_plot(ctx.params), "the bike in side view in its static "
+                       "ride position: frame, fork axis, swingarm, shock and wheels",
+                       alt=f"side view of {ctx.model.name}")
+        html += figure(mode_shape_bike_plot(result, ctx.params), "mode shapes drawn as the "
+                       "deformed bike over its static drawing (deformation scaled)",
+                       alt="the bike deformed in each mode")
+    else:
+        geometry = vehicle_geometry(ctx.model, ctx.params)
+        html += figure(mode_shape_vehicle_plot(result, geometry),
+                       "mode shapes drawn on the vehicle (side view, deformation scaled)",
+                       alt="side views of the vehicle deformed in each mode")
     html += figure(pole_map_plot(result), "poles in the s-plane with lines of constant "
                    "damping ratio and natural frequency",
                    alt="pole map of the passive vehicle")
