@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from motovert._validate import check_positive
 from motovert.errors import InputError
 from motovert.models.inplane_geometry import (
     COORDINATES,
@@ -159,8 +160,6 @@ def deformed_bike_plot(params, q, ax=None, *, fraction=MODE_FRACTION, exact=True
     matplotlib.figure.Figure
         Ghost lines ``"static <part>"`` and deformed lines ``"<part>"`` (:data:`PARTS`).
     """
-    from motovert._validate import check_positive
-
     geometry = bike_geometry(params)
     fraction = check_positive(fraction, "fraction", "-", label="drawn displacement",
                               error=InputError)
