@@ -202,9 +202,10 @@ def mode_shape_bike_plot(result, params, ax=None, *, fraction=MODE_FRACTION):
     n = len(result.modes)
     if ax is None:
         rows = math.ceil(n / 2)
-        fig = plt.figure(figsize=(9.5, 2.4 * rows + 0.5))
-        fig.subplots_adjust(left=0.01, right=0.99, top=1 - 0.5 / (2.4 * rows + 0.5),
-                            bottom=0.02, wspace=0.04, hspace=0.3)
+        height = 2.4 * rows + 0.8  # [in]: 0.8 in on top for the suptitle and the titles
+        fig = plt.figure(figsize=(9.5, height))
+        fig.subplots_adjust(left=0.01, right=0.99, top=1 - 0.8 / height, bottom=0.02,
+                            wspace=0.04, hspace=0.3)
         axes = list(fig.subplots(rows, min(n, 2), squeeze=False).ravel())
         fig.suptitle(f"mode shapes of {result.model} ({result.params}), front to the right; "
                      f"grey dashed: static; largest point displacement drawn "
