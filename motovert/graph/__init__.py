@@ -24,6 +24,24 @@ from motovert.graph.linear import (
     numeric_function,
     state_matrix,
 )
+from motovert.graph.planar_elements import (
+    PLANAR_ELEMENT_TYPES,
+    FloatingJoint,
+    LineDamper,
+    LineForce,
+    LineSpring,
+    LineSpringDamper,
+    PlanarArm,
+    PlanarBody,
+    PlanarForceDriver,
+    PlanarMass,
+    PlanarMotionDriver,
+    PlanarTire,
+    PrismaticJoint,
+    RevoluteJoint,
+    RotationalSpringDamper,
+)
+from motovert.graph.planar_graph import PlanarGraph
 from motovert.graph.statics import solve_preloads
 from motovert.graph.topology import LinearGraph, Tree
 
@@ -33,4 +51,8 @@ __all__ = [
     "LinearModel", "NumericModel", "lambdify_array", "numeric_function", "state_matrix",
     "solve_preloads",
     "LinearGraph", "Tree",
+    "PLANAR_ELEMENT_TYPES", "FloatingJoint", "LineDamper", "LineForce", "LineSpring",
+    "LineSpringDamper", "PlanarArm", "PlanarBody", "PlanarForceDriver", "PlanarMass",
+    "PlanarMotionDriver", "PlanarTire", "PrismaticJoint", "RevoluteJoint",
+    "RotationalSpringDamper", "PlanarGraph",
 ]

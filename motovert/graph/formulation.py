@@ -167,8 +167,8 @@ class EquationsOfMotion:
         # one simultaneous replacement equal to the old one followed by the new one
         combined = {k: v.xreplace(new) for k, v in self.substitution.items()}
         combined |= {k: v for k, v in new.items() if k not in combined}
-        return EquationsOfMotion(self.graph, self.tree, self.coordinates, self.signals,
-                                 self._plain_fn, self.structure, self._build, combined)
+        return type(self)(self.graph, self.tree, self.coordinates, self.signals,
+                          self._plain_fn, self.structure, self._build, combined)
 
     # -- the nonlinear form ---------------------------------------------------------------
     @property
@@ -281,6 +281,10 @@ def formulate(graph, tree=None, coordinate_order=None):
     >>> formulate(g).linearize().K
     Matrix([[k]])
     """
+    if getattr(graph, "planar", False):
+        from motovert.graph.planar_formulation import formulate_planar
+
+        return formulate_planar(graph, tree, coordinate_order)
     tr = graph.tree(tree)
     branches, chords = tr.branches, tr.chords
     bodies = graph.bodies

@@ -326,8 +326,10 @@ class LinearModel:
             "zero": [e == 0 for e in constants],
             "checks": (checks, numeric_function(params, [c[0] for c in checks])
                        if checks else None),
-            "balanced": all(_is_zero(r) for r in
-                            structure.symbolic(self.eom.substitution, static=True)["static"]),
+            "balanced": structure.balanced(self.eom.substitution)
+            if hasattr(structure, "balanced") else
+            all(_is_zero(r) for r in structure.symbolic(self.eom.substitution,
+                                                          static=True)["static"]),
         }
 
     def _parameter_checks(self):

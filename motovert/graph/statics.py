@@ -47,14 +47,19 @@ def solve_preloads(eom, preloads):
         return {}
     # The static cutset equations at q = 0, assembled from the elements: -R = own - J^T G,
     # linear in the preloads (they enter only as the F0 of the chords and branches).
-    equations = list(eom.structure.symbolic(eom.substitution, static=True)["static"])
+    # A planar structure also gives them in placeholders of its geometry (rational there,
+    # so the elimination is fast), with the map ``back`` to the parameters.
+    static = eom.structure.symbolic(eom.substitution, static=True)
+    equations = list(static.get("atoms", static["static"]))
     try:
         A, rhs = sp.linear_eq_to_matrix(equations, unknowns)
     except (NonlinearError, PolyNonlinearError):
         raise GraphError(f"the static equations are not linear in the preloads {names}; "
                          "give the symbols that appear as plain preloads (forces [N]) of "
                          "springs or tyres") from None
-    return _solve_linear(A, rhs, unknowns, names)
+    solution = _solve_linear(A, rhs, unknowns, names)
+    back = static.get("back")
+    return {k: v.xreplace(back) for k, v in solution.items()} if back else solution
 
 
 def _solve_linear(A, rhs, unknowns, names):

@@ -46,7 +46,7 @@ def _spec_list(spec, key, what):
     return list(value)
 
 
-def _edge_from_mapping(raw, index):
+def _edge_from_mapping(raw, index, types=ELEMENT_TYPES):
     """One element from its mapping (``type``, ``name``, ``tail``, ``head``, parameters)."""
     if not isinstance(raw, Mapping):
         raise GraphError(f"edge #{index + 1} must be a mapping (a TOML or JSON table), got "
@@ -55,10 +55,10 @@ def _edge_from_mapping(raw, index):
     label = fields.get("name", f"#{index + 1}")
     label = label if isinstance(label, str) else f"#{index + 1}"
     kind = fields.pop("type", None)
-    if not isinstance(kind, str) or kind not in ELEMENT_TYPES:
+    if not isinstance(kind, str) or kind not in types:
         raise GraphError(f"edge {label!r}: unknown element type {kind!r:.60}; valid: "
-                         f"{', '.join(sorted(ELEMENT_TYPES))}")
-    element = ELEMENT_TYPES[kind]
+                         f"{', '.join(sorted(types))}")
+    element = types[kind]
     valid = [f.name for f in dataclasses.fields(element)]
     unknown = [str(k) for k in fields if k not in valid]
     if unknown:
@@ -142,11 +142,19 @@ class LinearGraph:
         self._nodes.append(node)
         return self
 
+    #: Element classes a graph file may name (see :meth:`from_dict`).
+    element_types = ELEMENT_TYPES
+    #: True for a planar graph (:class:`~motovert.graph.planar_graph.PlanarGraph`).
+    planar = False
+
     def add(self, edge):
         """Add an edge (an :class:`~motovert.graph.elements.Element`); return ``self``."""
         if not isinstance(edge, Element):
             raise GraphError(f"unknown element type {type(edge).__name__!r}; valid: "
                              + ", ".join(sorted(ELEMENT_TYPES)))
+        if getattr(edge, "planar", False) != self.planar:
+            raise GraphError(f"edge {edge.name!r}: a {type(edge).__name__} belongs in a "
+                             f"{'vertical LinearGraph' if self.planar else 'PlanarGraph'}")
         if edge.name in self._edges:
             raise GraphError(f"edge name {edge.name!r} is used twice")
         for end in (edge.tail, edge.head):
@@ -156,8 +164,13 @@ class LinearGraph:
         self._edges[edge.name] = edge
         return self
 
+    def tyre_as_force(self, tyre, input_name):
+        """The force driver that stands for ``tyre`` with its load as the input ``input_name``
+        (the nonlinear simulation's unilateral contact)."""
+        return ForceDriver(tyre.name, tyre.tail, tyre.head, input=input_name)
+
     #: The keys a graph mapping may hold.
-    SPEC_KEYS = ("name", "ground", "nodes", "edges")
+    SPEC_KEYS = ("name", "ground", "nodes", "edges", "planar")
 
     @classmethod
     def from_dict(cls, spec):
@@ -166,7 +179,10 @@ class LinearGraph:
         ``spec`` holds ``ground`` (one node name), ``nodes`` (list of names) and
         ``edges`` (list of mappings with ``name``, ``type`` - one of
         :data:`~motovert.graph.elements.ELEMENT_TYPES` - ``tail``, ``head`` and the
-        element's parameters), and optionally a ``name``.  Parameter values are
+        element's parameters), and optionally a ``name``.  With ``planar = true`` the
+        graph is a :class:`~motovert.graph.planar_graph.PlanarGraph` and the types are
+        those of :data:`~motovert.graph.planar_elements.PLANAR_ELEMENT_TYPES` (pairs such
+        as ``r0`` or ``axis`` are two-element lists).  Parameter values are
         numbers or expression strings such as ``"-m_s*g"``, read by the whitelist
         parser :func:`~motovert.graph.expressions.parse_expression` (never run as
         Python).
@@ -194,13 +210,20 @@ class LinearGraph:
                 raise GraphError(f"the graph has more than one ground node: {list(ground)}; "
                                  "give exactly one")
             ground = ground[0]
+        planar = spec.get("planar", False)
+        if not isinstance(planar, bool):
+            raise GraphError(f"graph key 'planar' must be true or false, got {planar!r:.60}")
+        if planar and not cls.planar:
+            from motovert.graph.planar_graph import PlanarGraph
+
+            cls = PlanarGraph
         name = spec.get("name", "")
         if not isinstance(name, str):
             raise GraphError(f"the graph's name must be a string, got {name!r:.60}")
         nodes = _spec_list(spec, "nodes", "node names")
         graph = cls(ground, nodes=nodes, name=name)
         for i, raw in enumerate(_spec_list(spec, "edges", "edge tables")):
-            graph.add(_edge_from_mapping(raw, i))
+            graph.add(_edge_from_mapping(raw, i, cls.element_types))
         return graph
 
     @classmethod

@@ -10,7 +10,13 @@ from functools import cache
 from pathlib import Path
 
 from motovert._validate import check_choice
-from motovert.models import half_car, motorcycle, motorcycle_rider, quarter_car
+from motovert.models import (
+    half_car,
+    motorcycle,
+    motorcycle_inplane,
+    motorcycle_rider,
+    quarter_car,
+)
 from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
 from motovert.models.custom import load_model, model_from_graph
 from motovert.models.parameters import ParameterSet, Schema, Spec
@@ -20,7 +26,8 @@ __all__ = ["MODELS", "get_model", "as_model", "model_from_graph", "load_model",
            "Schema", "Spec"]
 
 _BUILDERS = {"motorcycle": motorcycle.build, "quarter_car": quarter_car.build,
-             "half_car": half_car.build, "motorcycle_rider": motorcycle_rider.build}
+             "half_car": half_car.build, "motorcycle_rider": motorcycle_rider.build,
+             "motorcycle_inplane": motorcycle_inplane.build}
 
 #: Names of the built-in models.
 MODELS = tuple(_BUILDERS)
