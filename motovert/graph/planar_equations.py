@@ -17,27 +17,53 @@ def _to_q(structure):
     return dict(structure.kin.psi)
 
 
+def _jacobian_maps(structure):
+    """``T = (dphi/dp)^-1`` and the non-zero Hessians of phi, in the joint variables."""
+    from motovert.graph.planar_formulation import _full, _hessian, inverse
+
+    p, n = structure.p, structure.n
+    J = sp.Matrix(n, n, lambda i, j: sp.diff(structure.phi[i], p[j]))
+    T = inverse(J, structure.tree_order) if n else sp.zeros(0, 0)
+    hessians = []
+    for k, f in enumerate(structure.phi):
+        if structure.kin.psi.get(p[k]) is not None:
+            hessians.append((k, sp.Matrix(_full(_hessian(f, p)[1]))))
+    return T, hessians
+
+
 def planar_outputs(structure, signals):
     """Every edge's across and through variable, every node's height, position and angle,
-    in plain symbols of the coordinates, inputs and their rates."""
+    in plain symbols of the coordinates, inputs and their rates.
+
+    Gradients and Hessians in q come from those in the joint variables by the implicit-
+    function rule (see :mod:`motovert.graph.planar_kinematics`); the closed forms
+    ``p = psi(q)`` are put in last, so nothing is differentiated through them.
+    """
+    from motovert.graph.planar_formulation import _full, _hessian
+
     kin, sub = structure.kin, _to_q(structure)
-    q, qd, qdd = signals.q, signals.qd, signals.qdd
+    p, n = structure.p, structure.n
+    qd, qdd = signals.qd, signals.qdd
     road, road_vel = signals.road, signals.road_vel
     force = signals.force
+    T, phi_hessians = _jacobian_maps(structure)
+    measures, _ = structure.derivatives
     across, through, rows = {}, {}, []
-    for m in structure.measures:
-        value = sp.sympify(m.value).xreplace(sub)
-        grad = [sp.diff(value, x) for x in q]
-        grad_r = [sp.diff(value, x) for x in road]
+    for m, (value, grad_p, _, grad_r, _) in zip(structure.measures, measures, strict=True):
+        grad = list(T.T * sp.Matrix(grad_p)) if n else []
         rate = sp.Add(*[g * v for g, v in zip(grad, qd, strict=True)],
                       *[g * v for g, v in zip(grad_r, road_vel, strict=True)])
         mi, c, k, f0 = (sp.sympify(v) for v in m.constants)
         g = f0 - k * (value - m.ref) - c * rate
         if mi != 0:
-            accel = sp.Add(*[gi * a for gi, a in zip(grad, qdd, strict=True)])
-            accel += sp.Add(*[sp.diff(grad[i], q[j]) * qd[i] * qd[j]
-                              for i in range(len(q)) for j in range(len(q))])
-            g -= mi * accel
+            H = sp.Matrix(_full(_hessian(value, p)[1]))
+            for j, h in phi_hessians:
+                if grad[j] != 0:
+                    H -= grad[j] * h
+            H = T.T * H * T
+            qdv = sp.Matrix(qd)
+            g -= mi * (sp.Add(*[gi * a for gi, a in zip(grad, qdd, strict=True)])
+                       + (qdv.T * H * qdv)[0, 0])
         if m.force is not None:
             g += force[m.force]
         rows.append((m, value, grad, grad_r, g))
@@ -49,22 +75,20 @@ def planar_outputs(structure, signals):
         through[driver.name] = -sp.Add(*[g * grad_r[r] for _, _, _, grad_r, g in rows])
     for name, x in kin.branch_across.items():
         if name not in across:
-            across[name] = _joint_variable(structure, name, x.xreplace(sub))
+            across[name] = _joint_variable(structure, name, x)
     rest = {**dict.fromkeys(structure.p, 0), **dict.fromkeys(structure.road, 0)}
-    position = {n: x.xreplace(sub) for n, x in kin.position.items()}
-    height = {n: x[1] - x[1].xreplace(rest) for n, x in kin.position.items()}
-    height = {n: h.xreplace(sub) for n, h in height.items()}
-    back = structure.back
+    height = {n_: x[1] - x[1].xreplace(rest) for n_, x in kin.position.items()}
 
     def restore(d):
-        return {k: sp.sympify(v).xreplace(back) for k, v in d.items()}
+        return {k_: sp.sympify(v).xreplace(sub).xreplace(structure.back) for k_, v in d.items()}
 
-    rows = [(m, value.xreplace(back), [x.xreplace(back) for x in grad],
-             [x.xreplace(back) for x in grad_r], g.xreplace(back))
+    rows = [(m, value.xreplace(sub).xreplace(structure.back),
+             [x.xreplace(sub).xreplace(structure.back) for x in grad],
+             [x.xreplace(sub).xreplace(structure.back) for x in grad_r],
+             g.xreplace(sub).xreplace(structure.back))
             for m, value, grad, grad_r, g in rows]
     return {"across": restore(across), "through": restore(through), "height": restore(height),
-            "position": restore(position),
-            "angle": restore({n: a.xreplace(sub) for n, a in kin.angle.items()}), "rows": rows}
+            "position": restore(kin.position), "angle": restore(kin.angle), "rows": rows}
 
 
 def _joint_variable(structure, name, pose):
@@ -72,7 +96,7 @@ def _joint_variable(structure, name, pose):
     the vertical component of its pose (a rigid arm's, a floating joint's, a road's)."""
     variable = structure.kin.variables.get(name)
     if isinstance(variable, sp.Basic):
-        return variable.xreplace(_to_q(structure))
+        return variable
     return pose[1]
 
 

@@ -62,6 +62,8 @@ class PlanarStructure:
         order = [str(x).removesuffix("__joint") for x in kin.p]
         # equation order: the user's coordinate order; kin.p is in tree order
         self.perm = [order.index(c) for c in coordinates]
+        #: the equation rows in tree order (for the triangular inverse of dphi/dp)
+        self.tree_order = sorted(range(len(coordinates)), key=lambda i: self.perm[i])
         self.p = [kin.p[i] for i in self.perm]
         self.phi = [kin.phi[i] for i in self.perm]
         self.measures = kin.measures
@@ -149,7 +151,7 @@ class PlanarStructure:
         rest = self._rest()
         measures, phis = self.derivatives
         at = [[sp.sympify(x).xreplace(rest) for x in grad] for grad, _ in phis]
-        T = _inverse(sp.Matrix(at)) if self.n else sp.zeros(0, 0)
+        T = inverse(sp.Matrix(at), self.tree_order) if self.n else sp.zeros(0, 0)
         phi_hess = [(k, sp.Matrix(h).xreplace(rest)) for k, (_, h) in enumerate(phis)]
         phi_hess = [(k, h) for k, h in phi_hess if not h.is_zero_matrix]
         parts = []
@@ -288,7 +290,7 @@ class PlanarStructure:
         """A motion driver's reaction (the force it supplies to its head); 0 for joints."""
         n, nr = self.n, self.n_road
         reactions = {}
-        for j, driver in enumerate(self.drivers):
+        for _j, driver in enumerate(self.drivers):
             r = self.road.index(sp.Symbol(driver.input))
             total = np.zeros(shape)
             for i, f in enumerate(forces):
@@ -298,14 +300,27 @@ class PlanarStructure:
             [np.zeros(shape) for _ in self.branch_names]
 
 
-def _inverse(matrix):
-    """The inverse of a square matrix of rational expressions, over their fraction field
-    (no simplification: the field arithmetic is exact)."""
-    from sympy.polys.matrices import DomainMatrix
+def inverse(matrix, order):
+    """The inverse of ``dphi/dp`` by substitution along the tree.
 
-    if matrix == sp.eye(matrix.shape[0]):
-        return matrix
-    return DomainMatrix.from_Matrix(matrix).to_field().inv().to_Matrix()
+    A measured coordinate depends on its own joint variable and on those of the joints
+    between it and the ground, so in tree ``order`` the matrix is lower triangular: each row
+    of the inverse follows from the rows before it, without any simplification.  (Any other
+    pattern is inverted over the expressions' fraction field.)
+    """
+    n = matrix.shape[0]
+    rows = {}
+    for k in order:
+        others = [j for j in range(n) if j != k and matrix[k, j] != 0]
+        if any(j not in rows for j in others):
+            from sympy.polys.matrices import DomainMatrix
+
+            return DomainMatrix.from_Matrix(matrix).to_field().inv().to_Matrix()
+        row = [sp.Integer(int(i == k)) for i in range(n)]
+        for j in others:
+            row = [r - matrix[k, j] * t for r, t in zip(row, rows[j], strict=True)]
+        rows[k] = [r / matrix[k, k] for r in row] if matrix[k, k] != 1 else row
+    return sp.Matrix([rows[k] for k in range(n)])
 
 
 def _flat(args, exprs):
