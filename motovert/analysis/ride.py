@@ -2,8 +2,9 @@
 
 Spectral method (default, exact wheelbase delay)
     A single road of displacement PSD ``G(f) = Gd(n0) n0^w V^(w-1) f^-w`` [m^2/Hz]
-    (ISO 8608 seen at the speed V, :func:`motovert.road.temporal_psd`) feeds both wheels,
-    the rear one delayed by ``tau = wheelbase / V``.  Each output has the one-sided PSD::
+    (ISO 8608 seen at the speed V, :func:`~motovert.excitation.iso8608.temporal_psd`) feeds
+    both wheels, the rear one delayed by ``tau = wheelbase / V``.  Each output has the
+    one-sided PSD::
 
         S_y(f) = |H_f(j 2 pi f) + H_r(j 2 pi f) exp(-j 2 pi f tau)|^2 G(f)
 
@@ -28,8 +29,9 @@ Spectral method (default, exact wheelbase delay)
 
 Lyapunov method (cross-check, Pade delay)
     For w = 2 the road velocity is white noise of intensity ``W = 2 pi^2 n0^2 Gd(n0) V``
-    (:func:`motovert.road.white_velocity_intensity`).  The road-displacement state space
-    (with the rear delay replaced by a Pade approximant of order ``pade_order``) is
+    (:func:`~motovert.excitation.iso8608.white_velocity_intensity`).  The road-displacement
+    state space (with the rear delay replaced by a Pade approximant of order
+    ``pade_order``) is
     ``x' = A x + B r``, ``y = C x + D r``, stable.  Driven by road velocity, the road
     heights would be integrator states whose common mode (every height shifted by a
     constant) makes the Lyapunov equation singular; it is unobservable in a *relative*
@@ -120,7 +122,8 @@ def ride_sweep(system_or_model, params=None, *, speeds, road_classes="ABCDEFGH",
     gd_n0 : array_like, optional
         Gd(n0) values [m^3] instead of classes.
     bound : {"mean", "lower", "upper"}
-        Which class value (default the geometric mean, see :func:`motovert.road.gd_n0`).
+        Which class value (default the geometric mean, see
+        :func:`~motovert.excitation.iso8608.gd_n0`).
     waviness : float
         Road waviness w [-] (ISO 8608: 2).
     outputs : list of str, optional

@@ -230,7 +230,7 @@ def weighted_rms_psd(freq_hz, acc_psd, weighting="Wk"):
     Returns
     -------
     float
-        a_w [m/s^2].
+        ``a_w = sqrt(integral |W|^2 G_a df)`` [m/s^2], by the trapezoid rule on the grid.
 
     Examples
     --------
@@ -322,7 +322,7 @@ def weighted_rms_time(t, acc, weighting="Wk", settle_time=0.0):
     Returns
     -------
     float
-        a_w [m/s^2].
+        a_w, the RMS of the weighted record after ``settle_time`` [m/s^2].
 
     Examples
     --------

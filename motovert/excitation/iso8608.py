@@ -322,14 +322,8 @@ def velocity_psd(freq_hz, speed, gd_n0, waviness=2.0, n0=N0):
     ----------
     freq_hz : array_like
         Temporal frequencies f [Hz], >= 0 (f = 0 only if w <= 2).
-    speed : float
-        Forward speed V [m/s], > 0.
-    gd_n0 : float, str or RoadClass
-        Gd(n0) [m^3], or a road class (its geometric mean).
-    waviness : float, optional
-        Waviness w [-].
-    n0 : float, optional
-        Reference spatial frequency [cycles/m].
+    speed, gd_n0, waviness, n0
+        As in :func:`temporal_psd`.
 
     Returns
     -------
@@ -351,14 +345,8 @@ def acceleration_psd(freq_hz, speed, gd_n0, waviness=2.0, n0=N0):
     ----------
     freq_hz : array_like
         Temporal frequencies f [Hz], >= 0 (f = 0 only if w <= 4).
-    speed : float
-        Forward speed V [m/s], > 0.
-    gd_n0 : float, str or RoadClass
-        Gd(n0) [m^3], or a road class (its geometric mean).
-    waviness : float, optional
-        Waviness w [-].
-    n0 : float, optional
-        Reference spatial frequency [cycles/m].
+    speed, gd_n0, waviness, n0
+        As in :func:`temporal_psd`.
 
     Returns
     -------
@@ -412,12 +400,8 @@ def white_velocity_intensity(gd_n0, speed, n0=N0):
 
     Parameters
     ----------
-    gd_n0 : float, str or RoadClass
-        Gd(n0) [m^3], or a road class (its geometric mean).
-    speed : float
-        Forward speed V [m/s], > 0.
-    n0 : float, optional
-        Reference spatial frequency [cycles/m].
+    gd_n0, speed, n0
+        As in :func:`velocity_psd_level`.
 
     Returns
     -------

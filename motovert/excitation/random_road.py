@@ -20,9 +20,10 @@ class RandomRoad(Profile):
     """An ISO 8608 random road by harmonic superposition, with its exact slope.
 
     ``r(x) = sum_i A_i cos(2 pi n_i x + phi_i)`` with the spatial frequencies n_i and
-    amplitudes ``A_i = sqrt(2 Gd(n_i) dn_i)`` of :func:`motovert.road.harmonic_components`
+    amplitudes ``A_i = sqrt(2 Gd(n_i) dn_i)`` of
+    :func:`~motovert.excitation.synthesis.harmonic_components`
     and phases phi_i uniform on [0, 2 pi) from ``numpy.random.default_rng(seed)``: the
-    same road as :func:`motovert.road.harmonic_profile` with the same arguments.
+    same road as :func:`motovert.excitation.synthesis.harmonic_profile` with the same arguments.
 
     Parameters
     ----------
@@ -37,13 +38,13 @@ class RandomRoad(Profile):
         Number of cosines (default 1000, log-spaced).
     bound : {"mean", "lower", "upper"}, optional
         Which Gd(n0) of the class (default its geometric mean; see
-        :func:`motovert.road.gd_n0`).
+        :func:`motovert.excitation.iso8608.gd_n0`).
 
     Notes
     -----
     The road is continuous with a continuous slope everywhere, is not zero at x = 0,
     and never ends (``x_end`` is inf).  Its ensemble variance is
-    :func:`motovert.road.band_variance` of the band.
+    :func:`motovert.excitation.iso8608.band_variance` of the band.
 
     Examples
     --------
@@ -98,7 +99,7 @@ class RandomRoad(Profile):
     def height_and_slope(self, x):
         """Height r [m] and slope dr/dx [-] at the distances x [m], from one set of angles.
 
-        :func:`motovert.road.harmonic_sum`: rows (the last axis) of evenly spaced
+        :func:`motovert.excitation.synthesis.harmonic_sum`: rows (the last axis) of evenly spaced
         distances take its fast path of one complex matrix product per block of samples.
         """
         return harmonic_sum(x, self._n, self._amplitude, self._phase, slope=True)

@@ -93,12 +93,12 @@ def profile_from_spec(kind, **kwargs):
         return Ramp(**values)
     return builder(**values)
 
-#: Road kinds :func:`road_from_spec` knows: those of :func:`motovert.profiles.profile_from_spec`
+#: Road kinds :func:`road_from_spec` knows: those of :func:`profile_from_spec`
 #: and ``"iso"`` (an ISO 8608 random road, :class:`RandomRoad`).
 ROAD_KINDS = (*PROFILE_KINDS, "iso")
 
 def road_from_spec(kind, **kwargs):
-    """A road profile from its kind and keywords: :func:`~motovert.profiles.profile_from_spec`
+    """A road profile from its kind and keywords: :func:`profile_from_spec`
     plus ``"iso"`` (keywords of :class:`RandomRoad`).
 
     Examples

@@ -339,19 +339,13 @@ def shaping_filter_psd(freq_hz, speed, gd_n0, cutoff_n=0.01, n0=N0):
     ----------
     freq_hz : array_like
         Temporal frequencies f [Hz], >= 0.
-    speed : float
-        Forward speed V [m/s], > 0.
-    gd_n0 : float, str or RoadClass
-        Gd(n0) [m^3], or a road class (its geometric mean).
-    cutoff_n : float, optional
-        Cut-off spatial frequency n_c [cycles/m], > 0.
-    n0 : float, optional
-        Reference spatial frequency [cycles/m].
+    speed, gd_n0, cutoff_n, n0
+        As in :func:`shaping_filter_coefficients`.
 
     Returns
     -------
     ndarray
-        G(f) [m^2/Hz].
+        G(f) [m^2/Hz] of the filtered road (not the ISO spectrum below n_c V).
 
     Examples
     --------
@@ -391,12 +385,8 @@ def shaping_filter_profile(t, speed, gd_n0, cutoff_n=0.01, seed=None, n0=N0):
     ----------
     t : array_like
         Uniformly spaced, increasing times [s] (at least 2).
-    speed : float
-        Forward speed V [m/s], > 0.
-    gd_n0 : float, str or RoadClass
-        Gd(n0) [m^3], or a road class (its geometric mean).
-    cutoff_n : float, optional
-        Cut-off spatial frequency n_c [cycles/m], > 0.
+    speed, gd_n0, cutoff_n
+        As in :func:`shaping_filter_coefficients`.
     seed : None, int or numpy.random.Generator, optional
         Seed of the noise; the same seed gives the same profile.
     n0 : float, optional

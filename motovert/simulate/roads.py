@@ -1,8 +1,8 @@
 """Road inputs of a time simulation: the ISO 8608 random profile and what each wheel sees.
 
-:class:`RandomRoad` is an ISO 8608 random road as a :class:`~motovert.profiles.Profile`
+:class:`RandomRoad` is an ISO 8608 random road as a :class:`~motovert.excitation.profile.Profile`
 (:mod:`motovert.excitation.random_road`, re-exported here with :func:`road_from_spec`):
-the harmonic superposition of :func:`motovert.road.harmonic_profile`, with its exact
+the harmonic superposition of :func:`motovert.excitation.synthesis.harmonic_profile`, with its exact
 slope, so a simulation can evaluate it (and the road velocity V dr/dx) at any time.
 
 :class:`RoadSignals` turns a profile into the road inputs of a model: the front wheel
@@ -39,17 +39,18 @@ def road_frequency(profile, speed):
     What each road kind carries, as the frequency f [Hz] of its fastest content at the
     wheel (a feature of duration tau counts as one period, f = 1 / tau):
 
-    * :class:`~motovert.profiles.Sine`: V / lambda; :class:`~motovert.profiles.Sweep`:
-      V / min(lambda_start, lambda_end);
-    * :class:`~motovert.profiles.CosineBump` of length L: V / L (its cosine);
-      :class:`~motovert.profiles.Step` with a rise L_r > 0: V / (2 L_r) (its half
+    * :class:`~motovert.excitation.shapes.Sine`: V / lambda;
+      :class:`~motovert.excitation.shapes.Sweep`: V / min(lambda_start, lambda_end);
+    * :class:`~motovert.excitation.shapes.CosineBump` of length L: V / L (its cosine);
+      :class:`~motovert.excitation.shapes.Step` with a rise L_r > 0: V / (2 L_r) (its half
       cosine), a sharp step: 0 (its jump is applied exactly);
-      :class:`~motovert.profiles.Ramp` of length L: V / L (the ramp's duration);
+      :class:`~motovert.excitation.shapes.Ramp` of length L: V / L (the ramp's duration);
     * :class:`RandomRoad`: n_max V, its fastest wave;
-    * :class:`~motovert.profiles.Samples`: V / (2 dx) with dx the median spacing of
+    * :class:`~motovert.excitation.samples.Samples`: V / (2 dx) with dx the median spacing of
       the points (the Nyquist frequency of the data); 0 for a flat profile.
 
-    Each profile class gives its own (:meth:`~motovert.profiles.Profile.temporal_content`);
+    Each profile class gives its own
+    (:meth:`~motovert.excitation.profile.Profile.temporal_content`);
     a profile of another kind may define just ``max_temporal_frequency(speed)`` [Hz].
 
     Parameters
@@ -86,9 +87,9 @@ class RoadSignals:
     Parameters
     ----------
     profile : Profile
-        The road.
+        The road, its x = 0 under the front wheel at t = 0.
     speed : float
-        Forward speed V > 0 [m/s].
+        Forward speed V > 0 [m/s], constant.
     names : list of str
         The model's road inputs: one (a single wheel, at x = V t) or two (front at
         x = V t, rear at x = V t - p).
