@@ -95,8 +95,14 @@ def _wk():
 
 @lru_cache(maxsize=64)
 def _unit_pade(order):
-    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau."""
-    return tuple(np.asarray(x, float) for x in pade_delay(1.0, order))
+    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau.
+
+    The companion form's entries span many decades at a high order; a diagonal
+    similarity (LAPACK's balancing) evens them out, the transfer function unchanged.
+    """
+    A1, B1, C1, D1 = (np.asarray(x, float) for x in pade_delay(1.0, order))
+    A1, (scale, _) = sla.matrix_balance(A1, permute=False, separate=True)
+    return A1, B1 / scale[:, None], C1 * scale[None, :], D1
 
 
 def _lyapunov_solver(A):
