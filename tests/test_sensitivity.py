@@ -224,3 +224,12 @@ def test_nan_parameter_and_missing_comfort_point_are_refused():
     stub = SimpleNamespace(name="stub", outputs={"acc_s": None}, comfort_point="acc_r")
     with pytest.raises(InputError, match=r"stub has no output 'acc_r' \(the comfort point"):
         RideGradient(stub)
+
+
+def test_docstring_examples():
+    import doctest
+
+    from motovert.analysis import sensitivity as module
+
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 3 and result.failed == 0

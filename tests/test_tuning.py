@@ -229,3 +229,12 @@ def test_tuning_benchmark_runs_and_its_routes_agree():
     # spectral ride: truncation ~1e-8, the spectral quadrature's smooth error ~1e-6
     assert row["max_rel_disagreement"] < 1e-4
     assert all(t[0] >= 0 for k, t in row.items() if k != "max_rel_disagreement")
+
+
+def test_docstring_examples():
+    import doctest
+
+    from motovert.analysis import tuning as module
+
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 2 and result.failed == 0

@@ -23,6 +23,9 @@ that ``d/dtau`` is closed-form, and the Lyapunov equation is differentiated::
 (one more Lyapunov solve per parameter).  The Pade order is held at the value the
 ride's own rule picks (:func:`motovert.lti.pade_order_for`), at least
 :data:`PADE_ORDER_MIN`: it is a discrete choice, not a function of the parameters.
+At low speed the order is high (36 at 4 m/s on the motorcycle) and the Pade
+coefficients lose digits: the metrics then agree with the exact delay of the spectral
+ride to ~1e-4 instead of ~5e-7 at 20 m/s.
 """
 
 from dataclasses import dataclass

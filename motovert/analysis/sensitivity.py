@@ -232,8 +232,10 @@ def sensitivity(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S):
     --------
     >>> from motovert.analysis.sensitivity import sensitivity
     >>> s = sensitivity("quarter_car")
-    >>> round(s.modes["bounce"]["undamped_frequency_hz"]["k_s"], 2) > 0
-    True
+    >>> round(s.modes["bounce"]["undamped_frequency_hz"]["k_s"], 2)
+    0.44
+    >>> round(s.ride["travel"]["c_s"], 9)  # the travel variance is W (m_s + m_u) / (2 c_s)
+    -0.5
     """
     from motovert.models import as_model
 
