@@ -32,7 +32,7 @@ def sensitivity_plot(result, ax=None):
     rows = result.rows()
     cols = result.parameters
     data = np.array([[e[p] for p in cols] for _, e in rows])
-    fig, ax = _figure(ax, (1.2 + 0.55 * len(cols), 1.0 + 0.3 * len(rows)))
+    fig, ax = _figure(ax, (max(5.0, 2.5 + 0.55 * len(cols)), 1.2 + 0.3 * len(rows)))
     limit = max(float(np.abs(data).max(initial=0.0)), 1e-12)
     image = ax.imshow(data, cmap="RdBu_r", vmin=-limit, vmax=limit, aspect="auto")
     ax.set_xticks(range(len(cols)), cols, rotation=60, ha="right")
@@ -41,8 +41,8 @@ def sensitivity_plot(result, ax=None):
         ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=6,
                 color="white" if abs(v) > 0.6 * limit else "black")
     fig.colorbar(image, ax=ax, label="elasticity d ln y / d ln p [-]")
-    ax.set_title(f"sensitivities of {result.model} ({result.params}), ride on road "
-                 f"{result.road_class} at {result.speed:g} m/s", fontsize="medium")
+    ax.set_title(f"sensitivities of {result.model} ({result.params})\nride on ISO 8608 "
+                 f"road {result.road_class} at {result.speed:g} m/s", fontsize="medium")
     return fig
 
 
