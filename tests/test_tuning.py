@@ -169,6 +169,7 @@ def test_cli_json_and_figure(capsys, tmp_path):
         assert 1.5e4 * (1 - 1e-12) <= p["params"]["k_s"] <= 3e4 * (1 + 1e-12)
         assert p["travel_3sigma_rear"] is None
     assert d["recommended"] in d["pareto"]
+    assert d["lift_off_likely"] == (d["recommended"]["tire_load_ratio"] >= 1 / 3)
     assert out.stat().st_size > 0
 
 

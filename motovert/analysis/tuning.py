@@ -123,7 +123,13 @@ class TuneResult:
                 "speed_m_s": self.speed, "vary": list(self.vary),
                 "bounds": {k: list(v) for k, v in self.bounds.items()},
                 "strokes_m": dict(self.strokes), "baseline_feasible": self.baseline_feasible,
-                "rule": self.rule}
+                "rule": self.rule, "lift_off_likely": self.lift_off_likely}
+
+    @property
+    def lift_off_likely(self):
+        """True if the recommendation's tyre-load ratio reaches 1/3 (the linear tyre would
+        pull; see :data:`motovert.ride.LIFT_OFF_LOAD_RATIO`)."""
+        return bool(self.recommended["tire_load_ratio"] >= LIFT_OFF_LOAD_RATIO)
 
     def table(self):
         """A readable text table of the front, the baseline and the recommendation."""
@@ -145,7 +151,7 @@ class TuneResult:
             lines.append("  (the baseline breaks the travel constraint)")
         lines += [line(f"pareto {i + 1}", p) for i, p in enumerate(self.pareto)]
         lines += [line("recommended", self.recommended), f"rule: {self.rule}"]
-        if self.recommended["tire_load_ratio"] >= LIFT_OFF_LOAD_RATIO:
+        if self.lift_off_likely:
             lines.append("WARNING: a tyre-load ratio >= 1/3 means the tyre lifts off now and "
                          "then; the linear ride does not hold there: check the setup with "
                          "motovert simulate --nonlinear")

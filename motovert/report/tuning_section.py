@@ -58,6 +58,10 @@ def tuning(ctx):
     if not result.baseline_feasible:
         html += note("The baseline's travel exceeds the stroke on this road: the "
                      "recommendation is the knee of the whole front.")
+    if result.lift_off_likely:
+        html += note("The recommended setup's tyre-load ratio reaches 1/3: the tyre would "
+                     "lift off now and then and this linear ride no longer holds there; "
+                     "check it with motovert simulate --nonlinear.")
     rec = result.recommended
     ctx.summarise("tuning", "Setup",
                   f"a_w {rec['weighted_acc_wk']:.3g} m/s^2 (baseline "
