@@ -169,6 +169,7 @@ def test_cli_json_and_figure(capsys, tmp_path):
         assert 1.5e4 * (1 - 1e-12) <= p["params"]["k_s"] <= 3e4 * (1 + 1e-12)
         assert p["travel_3sigma_rear"] is None
     assert d["recommended"] in d["pareto"]
+    assert d["lift_off_likely"] == (d["recommended"]["tire_load_ratio"] >= 1 / 3)
     assert out.stat().st_size > 0
 
 
@@ -229,3 +230,12 @@ def test_tuning_benchmark_runs_and_its_routes_agree():
     # spectral ride: truncation ~1e-8, the spectral quadrature's smooth error ~1e-6
     assert row["max_rel_disagreement"] < 1e-4
     assert all(t[0] >= 0 for k, t in row.items() if k != "max_rel_disagreement")
+
+
+def test_docstring_examples():
+    import doctest
+
+    from motovert.analysis import tuning as module
+
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 2 and result.failed == 0

@@ -23,6 +23,9 @@ that ``d/dtau`` is closed-form, and the Lyapunov equation is differentiated::
 (one more Lyapunov solve per parameter).  The Pade order is held at the value the
 ride's own rule picks (:func:`motovert.lti.pade_order_for`), at least
 :data:`PADE_ORDER_MIN`: it is a discrete choice, not a function of the parameters.
+At low speed the order is high (36 at 4 m/s on the motorcycle) and the Pade
+coefficients lose digits: the metrics then agree with the exact delay of the spectral
+ride to ~1e-4 instead of ~5e-7 at 20 m/s.
 """
 
 from dataclasses import dataclass
@@ -95,8 +98,14 @@ def _wk():
 
 @lru_cache(maxsize=64)
 def _unit_pade(order):
-    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau."""
-    return tuple(np.asarray(x, float) for x in pade_delay(1.0, order))
+    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau.
+
+    The companion form's entries span many decades at a high order; a diagonal
+    similarity (LAPACK's balancing) evens them out, the transfer function unchanged.
+    """
+    A1, B1, C1, D1 = (np.asarray(x, float) for x in pade_delay(1.0, order))
+    A1, (scale, _) = sla.matrix_balance(A1, permute=False, separate=True)
+    return A1, B1 / scale[:, None], C1 * scale[None, :], D1
 
 
 def _lyapunov_solver(A):
