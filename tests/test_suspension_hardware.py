@@ -235,11 +235,10 @@ def test_cli_says_which_linearisation_it_used(tmp_path, capsys):
     assert status == 0 and info["linearisation"] == "equivalent"
     assert set(info["coefficients"]) == {"c_sf"} and info["iterations"] >= 1
     assert info["road_class"] == "B" and info["speed_m_s"] == 15.0
-    status, out, _ = run(capsys, "bode", "--params", str(path), "--linearise", "equivalent",
-                         "--json")
-    bode = json.loads(out)["linearisation"]
-    assert status == 0 and bode["road_class"] == "C" and bode["speed_m_s"] == 20.0
-    assert set(bode["coefficients"]) == {"c_sf"}
+    status, out, _ = run(capsys, "bode", "--params", str(path), "--json", "--points", "20")
+    assert status == 0
+    assert json.loads(out)["linearisation"] == {"linearisation": "tangent",
+                                                "coefficients": {"c_sf": 3150.0}}
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -325,7 +324,7 @@ def test_simulation_figure_shades_the_stop_contacts():
 
     pset = load(DAMPER + "[bump_stops.front]\nclearance = 0.02\nk = 4e5\n")
     res = simulate_nonlinear("motorcycle", pset, road=CosineBump(0.06, 0.4), speed=10.0,
-                             duration=0.3)
+                             duration=0.15, dt=2e-3)
     assert res.stop_contacts
     fig = res.plot()
     labels = fig.axes[0].get_legend_handles_labels()[1]

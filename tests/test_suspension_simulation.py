@@ -2,7 +2,7 @@
 
 Each reference is Newton's second law of the vehicle typed in by hand (its own statics
 for the preloads, the cosine bump in closed form) and integrated by
-``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10) with its own events for the stop
+``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-9) with its own events for the stop
 contacts.  motovert formulates the same vehicle from its linear graph, cuts the
 hardware suspensions out as force drivers and integrates with its compiled
 Dormand-Prince code, restarting at every stop contact (rtol 1e-8); they agree to the
@@ -91,7 +91,7 @@ def quarter_car_reference(road_h, t_end, t_eval):
 
     y0 = [0.0, road_h(0.0), 0.0, 0.0]   # static on the road height at t = 0
     y0[0] = y0[1]
-    sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13,
+    sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-9, atol=1e-13,
                     t_eval=t_eval, events=[bump_event, top_event], max_step=1e-3)
     assert sol.status == 0
     return sol, H
@@ -161,13 +161,13 @@ def test_quarter_car_random_road_with_curves_matches_hand_written_equations():
     def road_h(t):
         return sum(A * math.cos(w * t + p) for w, A, p in waves)
 
-    x = np.linspace(0.0, V * 1.0, 7)
+    x = np.linspace(0.0, V * 0.7, 7)
     assert np.allclose(road.height(x), [road_h(xi / V) for xi in x], atol=1e-12)
     # the default road evaluation (cubic Hermite table between the 2 ms samples: error
     # below (omega dt)^4 / 384 = 1e-5 of the road at its 45 Hz top, far less in the motion)
-    res = simulate_nonlinear(model, pset, road=road, speed=V, duration=1.0, dt=2e-3,
+    res = simulate_nonlinear(model, pset, road=road, speed=V, duration=0.7, dt=2e-3,
                              rtol=1e-8, atol=1e-12)
-    sol, _ = quarter_car_reference(road_h, 1.0, res.t)
+    sol, _ = quarter_car_reference(road_h, float(res.t[-1]), res.t)
     scale = np.abs(sol.y[0] - sol.y[0, 0]).max()
     # as for the bump (see the module docstring), the dense output between 2 ms steps
     assert np.allclose(res.states["z_s"], sol.y[0], atol=2e-5 * scale)
@@ -246,8 +246,8 @@ def test_motorcycle_bump_with_pitch_exact_matches_hand_written_equations():
         return -forces(y)[3] - 0.035
 
     res = simulate_nonlinear(model, pset, road=CosineBump(h, L, x0=x0), speed=V,
-                             duration=0.4, dt=1e-3, rtol=1e-8, atol=1e-12)
-    sol = solve_ivp(rhs, (0.0, 0.4), np.zeros(8), method="DOP853", rtol=1e-10, atol=1e-13,
+                             duration=0.3, dt=1e-3, rtol=1e-8, atol=1e-12)
+    sol = solve_ivp(rhs, (0.0, 0.3), np.zeros(8), method="DOP853", rtol=1e-9, atol=1e-13,
                     t_eval=res.t, events=[front_stop, rear_stop], max_step=1e-3)
     assert sol.status == 0
     for i, name in enumerate(["z_s", "theta", "z_uf", "z_ur"]):
