@@ -65,6 +65,11 @@ class CornerForces:
     def __len__(self):
         return len(self.names)
 
+    @property
+    def n_events(self):
+        """Number of stop events (one per bump stop, one per top-out spring)."""
+        return sum(len(c.stop.thresholds()) for c in self.corners if c.stop is not None)
+
     def __call__(self, ql, qdl, rl, rdl):
         """The total forces [N] at one state (lists of floats in, list out)."""
         xs = self._fn(ql, qdl, rl, rdl)

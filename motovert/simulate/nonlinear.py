@@ -12,6 +12,12 @@ per model and cached; the parameters are arguments, bound at call time.
 
 Road jumps (a sharp step) are stepped across exactly: the integration stops at the jump,
 and a damped tyre gives the wheel its impulse ``c_t dr`` (only pushing, if unilateral).
+
+Suspension hardware of the parameter set (damper and spring curves, bump stops and
+top-out springs: :mod:`motovert.suspension`) is used exactly: each suspension that
+carries some is cut out like a tyre, its force computed from its exact deflection
+(:mod:`motovert.simulate._hardware`), and the integration stops at every stop contact
+(:mod:`motovert.simulate._events`); the result lists the contacts (``stop_contacts``).
 """
 
 import math
@@ -255,7 +261,9 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     Returns
     -------
     SimulationResult
-        With ``nonlinear=True`` and the lift-off intervals of each tyre.
+        With ``nonlinear=True``, the lift-off intervals of each tyre and, for a set
+        with suspension hardware, the bump-stop and top-out contacts
+        (``stop_contacts``); ``info["hardware"]`` describes the hardware used.
 
     Raises
     ------
@@ -329,7 +337,7 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     bound = _bound_accelerations(model, tuple(pv), bool(unilateral), sys.corners) if (
         fast and sys.constant_mass) else None
     eps = 1e-9 * s.dt
-    n_events = 0 if cf is None else len(cf.events(None))
+    n_events = 0 if cf is None else cf.n_events
     contact = [g(0.0, y) > 0.0 for _, _, g in cf.events(_exact(s.road))] if n_events else []
     start_contact, crossings = list(contact), []
     for k in range(len(bounds) - 1):

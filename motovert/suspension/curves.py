@@ -140,11 +140,6 @@ class Curve:
         right = min(max(bisect.bisect_right(x, 0.0) - 1, 0), last)  # segment starting at 0
         return 0.5 * (s[left] + s[right])
 
-    def is_linear(self):
-        """True if every segment has the same slope (to round-off)."""
-        s = np.array(self._slopes)
-        return bool(np.all(np.abs(s - s[0]) <= 1e-12 * np.abs(s).max()))
-
     def to_dict(self):
         """``{abscissa key: [...], "force": [...]}``, the TOML table's keys."""
         (xname, _), (fname, _) = CURVE_COLUMNS[self.kind]

@@ -99,10 +99,6 @@ class Hardware:
             out.update(corner.tangents())
         return out
 
-    def replaced_keys(self):
-        """The linear parameters the curves replace, in corner order."""
-        return list(self.tangents())
-
     def to_toml(self):
         """The hardware as TOML tables (points written out, even those read from a file)."""
         lines = []

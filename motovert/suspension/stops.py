@@ -12,6 +12,8 @@ the nonlinear simulation stops its integrator there (events, see
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from motovert._validate import check_positive
 from motovert.errors import ParameterError
 
@@ -39,8 +41,8 @@ class BumpStop:
     Examples
     --------
     >>> stop = BumpStop(0.05, 1e5, extension_clearance=0.02, k_top=2e5)
-    >>> stop.force(0.06), stop.force(0.0), stop.force(-0.03)
-    (1000.0..., 0.0, -2000.0...)
+    >>> round(stop.force(0.06), 6), stop.force(0.0), round(stop.force(-0.03), 6)
+    (1000.0, 0.0, -2000.0)
     """
 
     clearance: float
@@ -75,8 +77,6 @@ class BumpStop:
 
     def evaluate(self, compression):
         """:meth:`force` over an array of compressions [m]."""
-        import numpy as np
-
         d = np.asarray(compression, dtype=float)
         out = self.k * np.maximum(d - self.clearance, 0.0)
         if self.k_top is not None:
