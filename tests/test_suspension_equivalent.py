@@ -187,3 +187,35 @@ def test_equivalent_needs_hardware():
 
     with pytest.raises(InputError, match="has no suspension hardware"):
         equivalent_linearisation("quarter_car", "sport")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"tol": -1.0}, "relative tolerance tol must be > 0 [-], got -1.0"),
+    ({"speed": 0.0}, "forward speed V must be > 0 [m/s], got 0.0"),
+    ({"max_iter": 0}, "max_iter"),
+    ({"road_class": "Z"}, "road class"),
+])
+def test_equivalent_linearisation_refuses_bad_options(kwargs, message):
+    from motovert.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        equivalent_linearisation("quarter_car", _qc(_damper(ASYM_V, ASYM_F)), **kwargs)
+    assert message in str(info.value)
+
+
+def test_gaussian_expectations_need_a_positive_rms():
+    from motovert.errors import InputError
+
+    with pytest.raises(InputError, match="RMS of the curve's abscissa sigma must be > 0"):
+        gaussian_equivalent(Curve("damper", ASYM_V, ASYM_F), 0.0)
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import motovert.suspension.curves as curves
+    import motovert.suspension.equivalent as equivalent
+    import motovert.suspension.stops as stops
+
+    for module in (curves, stops, equivalent):
+        assert doctest.testmod(module).failed == 0, module.__name__
