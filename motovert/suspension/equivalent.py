@@ -411,6 +411,7 @@ def describe(info):
     if not info.get("linearisation"):
         return ""
     values = ", ".join(f"{k} = {v:.6g}" for k, v in info["coefficients"].items())
+    values = values or "bump stops only, clear of the static position"
     if info["linearisation"] == "tangent":
         return f"linearisation: tangent at the static position ({values})"
     road = info["road_class"] or f"Gd(n0) = {info['gd_n0']:.3g} m^3"
