@@ -279,3 +279,85 @@ def test_solver_loop_path_locates_the_same_contacts():
     assert np.allclose([c["start"] for c in fast.stop_contacts],
                        [c["start"] for c in loop.stop_contacts], atol=1e-6)
     assert np.allclose(fast["travel"], loop["travel"], atol=1e-6 * np.abs(fast["travel"]).max())
+
+
+SA_TOML = """
+m_s = 118.0
+m_u = 22.0
+k_s = 24000.0
+k_t = 190000.0
+[curves.damper_rear]
+velocity = [-1.5, -0.3, 0.0, 0.3, 1.5]
+force = [-800.0, -450.0, 0.0, 1200.0, 2400.0]
+[bump_stops.rear]
+clearance = 0.02
+k = 300000.0
+"""
+SA_V, SA_F = [-1.5, -0.3, 0.0, 0.3, 1.5], [-800.0, -450.0, 0.0, 1200.0, 2400.0]
+
+
+def _controlled_reference(law, h, L, x0, V, t, rtol, method="DOP853"):
+    """Quarter car with the damper curve, the stop and an actuator force ``law(v_b, v_rel)``
+    pushing body and wheel apart, written out."""
+    m_s, m_u, k_s, k_t = 118.0, 22.0, 24000.0, 190000.0
+
+    def road(time):
+        x = V * time - x0
+        return h / 2 * (1 - np.cos(2 * np.pi * x / L)) if 0 <= x <= L else 0.0
+
+    def rhs(time, y):
+        zs, zu, vs, vu = y
+        d = zu - zs
+        H = m_s * G + k_s * d + stop(d, 0.02, 3e5) - pl(SA_V, SA_F, vs - vu)
+        u = law(vs, vs - vu)
+        ft = max((m_s + m_u) * G - k_t * (zu - road(time)), 0.0)
+        return [vs, vu, (H + u) / m_s - G, (-H - u + ft) / m_u - G]
+
+    sol = solve_ivp(rhs, (0.0, float(t[-1])), np.zeros(4), method=method, rtol=rtol,
+                    atol=1e-10, t_eval=t, max_step=1e-3)
+    assert sol.status == 0
+    return sol
+
+
+def test_state_feedback_forces_match_hand_written_equations():
+    """A smooth law (ideal skyhook, -c v_body) through ``feedback``, tightly integrated."""
+    model = get_model("quarter_car")
+    pset = ParameterSet.from_toml(model.schema, SA_TOML)
+    res = simulate_nonlinear(model, pset, road=CosineBump(0.05, 0.5, x0=0.5), speed=10.0,
+                             duration=0.3, rtol=1e-8, atol=1e-12,
+                             feedback=lambda t, q, qd: [-1500.0 * qd[0]])
+    sol = _controlled_reference(lambda vb, vr: -1500.0 * vb, 0.05, 0.5, 0.5, 10.0, res.t,
+                                1e-9)
+    scale = np.abs(sol.y[0]).max()
+    # as the other references (see the module docstring)
+    assert np.allclose(res.states["z_s"], sol.y[0], atol=1e-5 * scale)
+    assert np.allclose(res.inputs["force"], -1500.0 * sol.y[2],
+                       atol=1e-5 * 1500.0 * np.abs(sol.y[2]).max())
+
+
+def test_semi_active_comparison_uses_the_curves_and_stops():
+    """``compare`` with the clipped skyhook on a set with hardware: the nonlinear
+    simulation with the curve, the stop and the law, against the equations written out.
+
+    compare runs the controlled vehicle at solve_ivp's default rtol 1e-3 (the clipped law
+    switches discontinuously, as control.input_output_response runs it on the linear
+    plant); the reference steps RK45 at rtol 1e-4 (a tight tolerance would grind through
+    the switching): 1 % of the peak bounds both integrators' error."""
+    from motovert.active import compare
+
+    model = get_model("quarter_car")
+    pset = ParameterSet.from_toml(model.schema, SA_TOML)
+    result = compare(model, pset, "semi_active_skyhook", gain=2000.0, bump=(0.05, 0.5, 0.5),
+                     speed=10.0)
+    t = result.bump["t"]
+    assert result.bump_spec["hardware"] is True
+
+    def clipped(vb, vr):
+        return -2000.0 * vb if vb * vr > 0 else 0.0
+
+    active = _controlled_reference(clipped, 0.05, 0.5, 0.5, 10.0, t, 1e-4, "RK45")
+    passive = _controlled_reference(lambda vb, vr: 0.0, 0.05, 0.5, 0.5, 10.0, t, 1e-4, "RK45")
+    for run, ref in (("passive", passive), ("active", active)):
+        z = result.bump[run]["z_s"]
+        assert np.allclose(z, ref.y[0], atol=0.01 * np.abs(ref.y[0]).max()), run
+    assert result.bump_peaks("active")["z_s"] < result.bump_peaks("passive")["z_s"]

@@ -11,7 +11,9 @@ vehicle identically:
   acceleration plain and Wk-weighted, pitch acceleration, travel, tyre load, and the
   actuator forces' RMS;
 * the response to a cosine bump (:func:`control.forced_response`, or
-  :func:`control.input_output_response` for a nonlinear controller), with the peak
+  :func:`control.input_output_response` for a nonlinear controller; a nonlinear
+  controller on a parameter set with suspension hardware runs the nonlinear simulation
+  with the curves and stops themselves, :mod:`motovert.active._hardware`), with the peak
   actuator forces.
 
 An unstable closed loop is never analysed: :func:`compare` raises
@@ -369,7 +371,10 @@ def _bump_duration(bump, wheelbase, speed):
     return (x0 + length + wheelbase) / speed + BUMP_SETTLE_S
 
 
-def _bump_response(passive, active, model, params, speed, bump, linear):
+def _bump_response(passive, active, model, params, speed, bump, linear,
+                   active_controller=None):
+    """The bump responses; a nonlinear controller on a set with suspension hardware is
+    simulated with the hardware itself (:mod:`motovert.active._hardware`)."""
     from motovert.profiles import CosineBump, wheel_inputs
 
     height, length, x0 = bump
@@ -384,6 +389,12 @@ def _bump_response(passive, active, model, params, speed, bump, linear):
     else:
         wi = wheel_inputs(profile, t, speed, 1.0)
         U = wi.road_front[None, :]
+    if not linear and getattr(params, "hardware", None) is not None:
+        from motovert.active._hardware import hardware_bump
+
+        out = hardware_bump(model, params, active_controller, profile, speed, t)
+        return {"t": t, **out}, {"height_m": height, "length_m": length, "x0_m": x0,
+                                 "duration_s": float(t_end), "hardware": True}
     out = {}
     for key, sys in (("passive", passive), ("active", active)):
         if key == "active" and not linear:
@@ -499,5 +510,5 @@ def compare(model="motorcycle", params=None, controller="lqr", *, road_class="C"
                                                outputs=tr_out + forces)
     if bump is not None:
         result["bump"], result["bump_spec"] = _bump_response(passive, active, model, pset,
-                                                             speed, bump, linear)
+                                                             speed, bump, linear, system)
     return ComparisonResult(**result)

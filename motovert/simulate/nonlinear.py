@@ -223,7 +223,8 @@ def _equilibrium(sys, pv, r0, loads_at, K):
 def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0=None,
                        forces=None, absolute=False, unilateral=True, method="RK45",
                        rtol=1e-6, atol=1e-9, max_step=None, road_eval="auto",
-                       check_dt=True, refine=True, max_memory=None, solver_loop=False):
+                       check_dt=True, refine=True, max_memory=None, solver_loop=False,
+                       feedback=None):
     """Integrate the nonlinear model over a road profile with ``scipy.integrate.solve_ivp``.
 
     Parameters
@@ -257,6 +258,11 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
         for every other profile.
     solver_loop : bool, optional
         Step with ``scipy.integrate.solve_ivp`` itself for every method (default False).
+    feedback : callable, optional
+        State feedback ``feedback(t, q, q') -> forces`` [N] (one per force input, in the
+        order of ``model.force_inputs``; q and q' lists in the order of the
+        coordinates), added to ``forces``: a (semi-)active suspension law.  The static
+        equilibrium is found without it; the forces it gave are in ``inputs``.
 
     Returns
     -------
@@ -305,11 +311,13 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     if all(f is None for f in funcs):
         zero = [0.0] * len(funcs)
 
-        def forces_at(t):
+        def open_loop(t):
             return zero
     else:
-        def forces_at(t):
+        def open_loop(t):
             return [0.0 if f is None else float(f(t)) for f in funcs]
+
+    forces_at = _with_feedback(open_loop, feedback, len(funcs))
 
     # -- initial state at t = 0-
     r_before = s.road.before(0.0)
@@ -391,6 +399,9 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
 
     # -- outputs on the grid
     q, qd = Y[:n], Y[n:]
+    if feedback is not None:  # the forces the feedback gave, sample by sample
+        s.u = np.array([forces_at(tk, q[:, k].tolist(), qd[:, k].tolist())
+                        for k, tk in enumerate(t)], dtype=float).T.reshape(s.u.shape)
     cols = [*q, *qd, *R, *RD, *s.u]
     pcols = [np.full(t.size, v) for v in pv]
     if sys.tyres_array is not None:
@@ -442,6 +453,27 @@ def _stop_contacts(cf, q, R, t, start_contact, crossings):
     return contact_intervals(cf, events, crossings, start_contact, t, force)
 
 
+def _with_feedback(open_loop, feedback, n_force):
+    """``u(t, q, q')``: the open-loop forces plus the state feedback (if any) [N]."""
+    if feedback is None:
+        def forces(t, ql, qdl):
+            return open_loop(t)
+
+        return forces
+    if not callable(feedback):
+        raise InputError("feedback must be a function (t [s], q, q') -> forces [N], one per "
+                         f"force input, got {type(feedback).__name__}")
+
+    def forces(t, ql, qdl):
+        extra = [float(v) for v in feedback(t, ql, qdl)]
+        if len(extra) != n_force or not all(math.isfinite(v) for v in extra):
+            raise InputError(f"feedback must return {n_force} finite force(s) [N], got "
+                             f"{extra!r:.80}")
+        return [a + b for a, b in zip(open_loop(t), extra, strict=True)]
+
+    return forces
+
+
 def _exact(signals):
     """Road look-up by evaluating the profile itself (exact, slower)."""
 
@@ -483,7 +515,8 @@ def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, loads_at, fast=None, corner
             rl, rdl = road_at(te)
             yl = yv.tolist()
             ql, qdl = yl[:n], yl[n:]
-            return qdl + fast(ql, qdl, rl, rdl, forces_at(t), corner(ql, qdl, rl, rdl))
+            return qdl + fast(ql, qdl, rl, rdl, forces_at(t, ql, qdl),
+                              corner(ql, qdl, rl, rdl))
 
         return rhs
 
@@ -493,7 +526,8 @@ def _rhs(sys, pv, Minv0, road_at, forces_at, lo, hi, loads_at, fast=None, corner
         yl = yv.tolist()
         ql, qdl = yl[:n], yl[n:]
         loads = loads_at(ql, qdl, rl, rdl)
-        return qdl + accelerations(ql, forcing(ql, qdl, rl, rdl, forces_at(t), loads, pv))
+        return qdl + accelerations(ql, forcing(ql, qdl, rl, rdl, forces_at(t, ql, qdl), loads,
+                                               pv))
 
     return rhs
 
@@ -517,7 +551,7 @@ def _apply_jump(sys, y, dr, t, s, pv, forces_at, unilateral, loads_at, curved=()
     rv = s.road.before(t) if t > 0 else s.road.before(0.0)
     rd = np.zeros(sys.n_road)
     loads = loads_at(y[:n].tolist(), y[n:].tolist(), list(rv), list(rd))
-    args = [*y, *rv, *rd, *forces_at(t), *loads, *pv]
+    args = [*y, *rv, *rd, *forces_at(t, y[:n].tolist(), y[n:].tolist()), *loads, *pv]
     shapes = ((n, sys.n_road), (n, len(loads)), (len(loads), sys.n_road))
     direct, per_tyre, damping = (np.zeros(shape) if m is None else
                                  np.asarray(m(*args), dtype=float).reshape(shape)
