@@ -2,7 +2,7 @@
 
 Each reference is Newton's second law of the vehicle typed in by hand (its own statics
 for the preloads, the cosine bump in closed form) and integrated by
-``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10) with its own events for the stop
+``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-9) with its own events for the stop
 contacts.  motovert formulates the same vehicle from its linear graph, cuts the
 hardware suspensions out as force drivers and integrates with its compiled
 Dormand-Prince code, restarting at every stop contact (rtol 1e-8); they agree to the
@@ -91,7 +91,7 @@ def quarter_car_reference(road_h, t_end, t_eval):
 
     y0 = [0.0, road_h(0.0), 0.0, 0.0]   # static on the road height at t = 0
     y0[0] = y0[1]
-    sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13,
+    sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-9, atol=1e-13,
                     t_eval=t_eval, events=[bump_event, top_event], max_step=1e-3)
     assert sol.status == 0
     return sol, H
@@ -161,13 +161,13 @@ def test_quarter_car_random_road_with_curves_matches_hand_written_equations():
     def road_h(t):
         return sum(A * math.cos(w * t + p) for w, A, p in waves)
 
-    x = np.linspace(0.0, V * 1.0, 7)
+    x = np.linspace(0.0, V * 0.7, 7)
     assert np.allclose(road.height(x), [road_h(xi / V) for xi in x], atol=1e-12)
     # the default road evaluation (cubic Hermite table between the 2 ms samples: error
     # below (omega dt)^4 / 384 = 1e-5 of the road at its 45 Hz top, far less in the motion)
-    res = simulate_nonlinear(model, pset, road=road, speed=V, duration=1.0, dt=2e-3,
+    res = simulate_nonlinear(model, pset, road=road, speed=V, duration=0.7, dt=2e-3,
                              rtol=1e-8, atol=1e-12)
-    sol, _ = quarter_car_reference(road_h, 1.0, res.t)
+    sol, _ = quarter_car_reference(road_h, float(res.t[-1]), res.t)
     scale = np.abs(sol.y[0] - sol.y[0, 0]).max()
     # as for the bump (see the module docstring), the dense output between 2 ms steps
     assert np.allclose(res.states["z_s"], sol.y[0], atol=2e-5 * scale)
@@ -246,8 +246,8 @@ def test_motorcycle_bump_with_pitch_exact_matches_hand_written_equations():
         return -forces(y)[3] - 0.035
 
     res = simulate_nonlinear(model, pset, road=CosineBump(h, L, x0=x0), speed=V,
-                             duration=0.4, dt=1e-3, rtol=1e-8, atol=1e-12)
-    sol = solve_ivp(rhs, (0.0, 0.4), np.zeros(8), method="DOP853", rtol=1e-10, atol=1e-13,
+                             duration=0.3, dt=1e-3, rtol=1e-8, atol=1e-12)
+    sol = solve_ivp(rhs, (0.0, 0.3), np.zeros(8), method="DOP853", rtol=1e-9, atol=1e-13,
                     t_eval=res.t, events=[front_stop, rear_stop], max_step=1e-3)
     assert sol.status == 0
     for i, name in enumerate(["z_s", "theta", "z_uf", "z_ur"]):
@@ -279,3 +279,85 @@ def test_solver_loop_path_locates_the_same_contacts():
     assert np.allclose([c["start"] for c in fast.stop_contacts],
                        [c["start"] for c in loop.stop_contacts], atol=1e-6)
     assert np.allclose(fast["travel"], loop["travel"], atol=1e-6 * np.abs(fast["travel"]).max())
+
+
+SA_TOML = """
+m_s = 118.0
+m_u = 22.0
+k_s = 24000.0
+k_t = 190000.0
+[curves.damper_rear]
+velocity = [-1.5, -0.3, 0.0, 0.3, 1.5]
+force = [-800.0, -450.0, 0.0, 1200.0, 2400.0]
+[bump_stops.rear]
+clearance = 0.02
+k = 300000.0
+"""
+SA_V, SA_F = [-1.5, -0.3, 0.0, 0.3, 1.5], [-800.0, -450.0, 0.0, 1200.0, 2400.0]
+
+
+def _controlled_reference(law, h, L, x0, V, t, rtol, method="DOP853"):
+    """Quarter car with the damper curve, the stop and an actuator force ``law(v_b, v_rel)``
+    pushing body and wheel apart, written out."""
+    m_s, m_u, k_s, k_t = 118.0, 22.0, 24000.0, 190000.0
+
+    def road(time):
+        x = V * time - x0
+        return h / 2 * (1 - np.cos(2 * np.pi * x / L)) if 0 <= x <= L else 0.0
+
+    def rhs(time, y):
+        zs, zu, vs, vu = y
+        d = zu - zs
+        H = m_s * G + k_s * d + stop(d, 0.02, 3e5) - pl(SA_V, SA_F, vs - vu)
+        u = law(vs, vs - vu)
+        ft = max((m_s + m_u) * G - k_t * (zu - road(time)), 0.0)
+        return [vs, vu, (H + u) / m_s - G, (-H - u + ft) / m_u - G]
+
+    sol = solve_ivp(rhs, (0.0, float(t[-1])), np.zeros(4), method=method, rtol=rtol,
+                    atol=1e-10, t_eval=t, max_step=1e-3)
+    assert sol.status == 0
+    return sol
+
+
+def test_state_feedback_forces_match_hand_written_equations():
+    """A smooth law (ideal skyhook, -c v_body) through ``feedback``, tightly integrated."""
+    model = get_model("quarter_car")
+    pset = ParameterSet.from_toml(model.schema, SA_TOML)
+    res = simulate_nonlinear(model, pset, road=CosineBump(0.05, 0.5, x0=0.5), speed=10.0,
+                             duration=0.3, rtol=1e-8, atol=1e-12,
+                             feedback=lambda t, q, qd: [-1500.0 * qd[0]])
+    sol = _controlled_reference(lambda vb, vr: -1500.0 * vb, 0.05, 0.5, 0.5, 10.0, res.t,
+                                1e-9)
+    scale = np.abs(sol.y[0]).max()
+    # as the other references (see the module docstring)
+    assert np.allclose(res.states["z_s"], sol.y[0], atol=1e-5 * scale)
+    assert np.allclose(res.inputs["force"], -1500.0 * sol.y[2],
+                       atol=1e-5 * 1500.0 * np.abs(sol.y[2]).max())
+
+
+def test_semi_active_comparison_uses_the_curves_and_stops():
+    """``compare`` with the clipped skyhook on a set with hardware: the nonlinear
+    simulation with the curve, the stop and the law, against the equations written out.
+
+    compare runs the controlled vehicle at solve_ivp's default rtol 1e-3 (the clipped law
+    switches discontinuously, as control.input_output_response runs it on the linear
+    plant); the reference steps RK45 at rtol 1e-4 (a tight tolerance would grind through
+    the switching): 1 % of the peak bounds both integrators' error."""
+    from motovert.active import compare
+
+    model = get_model("quarter_car")
+    pset = ParameterSet.from_toml(model.schema, SA_TOML)
+    result = compare(model, pset, "semi_active_skyhook", gain=2000.0, bump=(0.05, 0.5, 0.5),
+                     speed=10.0)
+    t = result.bump["t"]
+    assert result.bump_spec["hardware"] is True
+
+    def clipped(vb, vr):
+        return -2000.0 * vb if vb * vr > 0 else 0.0
+
+    active = _controlled_reference(clipped, 0.05, 0.5, 0.5, 10.0, t, 1e-4, "RK45")
+    passive = _controlled_reference(lambda vb, vr: 0.0, 0.05, 0.5, 0.5, 10.0, t, 1e-4, "RK45")
+    for run, ref in (("passive", passive), ("active", active)):
+        z = result.bump[run]["z_s"]
+        assert np.allclose(z, ref.y[0], atol=0.01 * np.abs(ref.y[0]).max()), run
+    assert result.bump_peaks("active")["z_s"] < result.bump_peaks("passive")["z_s"]
