@@ -46,9 +46,9 @@ def test_html_figure_inside_and_outside_the_block_is_the_same_page():
 class _FailsInChild(Artist):
     """Draws nothing in the test process, raises in any other (a child)."""
 
-    def __init__(self):
+    def __init__(self, parent=None):
         super().__init__()
-        self.parent = os.getpid()
+        self.parent = os.getpid() if parent is None else parent
 
     def draw(self, renderer):
         if os.getpid() != self.parent:
@@ -121,3 +121,37 @@ def test_a_process_with_other_threads_is_not_forked():
     finally:
         release.set()
         other.join()
+
+
+def test_a_deferred_figure_is_built_and_drawn_by_the_child():
+    """``figure(callable)``: the child builds the figure; the page is the one built here."""
+    built_here = []
+
+    def make():
+        built_here.append(os.getpid())
+        return _figure(7)
+
+    outside = figure(make, "c")
+    assert built_here == [os.getpid()]
+    with parallel_figures(jobs=2) as jobs:
+        token_page = figure(make, "c")
+        inside = jobs.resolve(token_page)
+    assert built_here == [os.getpid()]  # not built again in this process
+    assert inside == outside
+
+
+def test_a_deferred_figure_whose_child_fails_is_built_here():
+    here, built = os.getpid(), []
+
+    def make():
+        built.append(os.getpid())
+        fig = _figure(8)
+        fig.add_artist(_FailsInChild(parent=here))  # built in the child, fails there
+        return fig
+
+    with parallel_figures(jobs=2) as jobs:
+        token = png_base64(make, 60)
+        assert token in jobs.pending
+        data = jobs.resolve(token)
+    assert built == [here]  # the child's attempt failed; built again here, once
+    assert data == encode_png(make, 60)

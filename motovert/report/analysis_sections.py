@@ -73,8 +73,8 @@ def ride(ctx):
     outs = [o for o in ("acc_s", "weighted_acc_wk", "travel_front", "travel_rear", "travel",
                         "z_s", "tire_force_front", "tire_force_rear", "tire_force")
             if o in detail.psd]
-    html += figure(detail.plot(outputs=outs, band_hz=PSD_BAND_HZ, road=True, weighting=True,
-                               max_points=300),
+    html += figure(lambda: detail.plot(outputs=outs, band_hz=PSD_BAND_HZ, road=True,
+                                       weighting=True, max_points=300),
                    f"output PSDs on a class {detail.road_class} road at {ctx.speed:g} m/s, "
                    "with the road PSD and the Wk weighting",
                    alt=f"power spectral densities on a class {detail.road_class} road")
@@ -142,7 +142,7 @@ def bump(ctx):
     from motovert.plotting.simulate import simulation_plot
 
     lin, nonlin = runs["linear"], runs["nonlinear"]
-    html += figure(simulation_plot(nonlin, compare=lin),
+    html += figure(lambda: simulation_plot(nonlin, compare=lin),
                    "bump response, nonlinear (solid; tyres can lift off, shaded) and linear "
                    "(dashed), as the paper's Figures 4-6",
                    alt="bump response: suspension forces, pitch and displacements, nonlinear "
@@ -211,7 +211,7 @@ def active(ctx):
                   [(m["name"], m["natural_frequency_hz"], m["damping_ratio"])
                    for m in result.closed_loop_modes], caption="closed-loop modes",
                   table_id="active-modes")
-    html += figure(result.plot(), "passive (dashed) against active: transmissibility, ride "
+    html += figure(result.plot, "passive (dashed) against active: transmissibility, ride "
                    "RMS ratios, bump response, closed-loop poles",
                    alt="comparison of the passive and active suspension")
     if "weighted_acc_wk" in change:

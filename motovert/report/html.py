@@ -142,19 +142,25 @@ def figure(fig, caption, alt=None, dpi=96):
 
     Parameters
     ----------
-    fig : matplotlib.figure.Figure
+    fig : matplotlib.figure.Figure or callable
+        The figure, or a function without arguments that builds it: inside
+        ``build_report`` a child process then builds and draws it while the report
+        computes on (say ``figure(lambda: bode_plot(result), ...)``).  Should that
+        child fail, the function is called again here when the page is resolved: it
+        must draw from values the section does not change afterwards.
     caption : str
         The visible caption.
     alt : str, optional
         The image's alt text (default the caption).
     dpi : float
     """
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # imported here, before any child is forked
 
     from motovert.report.rendering import png_base64
 
     data = png_base64(fig, dpi)  # inside build_report: drawn by a child process meanwhile
-    plt.close(fig)
+    if not callable(fig):
+        plt.close(fig)
     return (f'<figure><img alt="{escape(alt or caption)}" '
             f'src="data:image/png;base64,{data}"><figcaption>{escape(caption)}</figcaption>'
             "</figure>")

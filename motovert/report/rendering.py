@@ -45,10 +45,20 @@ def _draw(fig, file, dpi):
     fig.savefig(file, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
+def _figure(fig):
+    """``fig`` itself, or the Figure that ``fig()`` builds (a deferred figure)."""
+    return fig() if callable(fig) else fig
+
+
 def encode_png(fig, dpi):
-    """``fig`` drawn as PNG, base64 text (in this process)."""
+    """``fig`` (a Figure, or a callable building one) drawn as PNG, base64 text, here."""
+    import matplotlib.pyplot as plt
+
     buf = io.BytesIO()
-    _draw(fig, buf, dpi)
+    drawn = _figure(fig)
+    _draw(drawn, buf, dpi)
+    if drawn is not fig:
+        plt.close(drawn)
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
@@ -84,7 +94,10 @@ class FigureJobs:
         self._count = 0
 
     def submit(self, fig, dpi):
-        """A placeholder for ``fig``'s PNG drawn by a child, or the PNG itself (base64)."""
+        """A placeholder for ``fig``'s PNG drawn by a child, or the PNG itself (base64).
+
+        ``fig``: a Figure, or a callable building one (then built in the child).
+        """
         if self.jobs < 2 or threading.active_count() > 1:
             # Fork only a single-threaded process: another thread (a notebook kernel's)
             # may hold a lock the child would then wait on for ever.
@@ -104,8 +117,9 @@ class FigureJobs:
             code = 1
             try:
                 gc.disable()  # a collection would touch (and so copy) every page of the heap
+                drawn = _figure(fig)
                 with open(path, "wb") as f:
-                    _draw(fig, f, dpi)
+                    _draw(drawn, f, dpi)
                 code = 0
             except BaseException:  # noqa: BLE001 - any failure: the parent draws it itself
                 pass
@@ -190,7 +204,11 @@ def parallel_figures(jobs=None):
 
 
 def png_base64(fig, dpi):
-    """``fig`` as base64 PNG text, or a placeholder for it inside :func:`parallel_figures`."""
+    """``fig`` as base64 PNG text, or a placeholder for it inside :func:`parallel_figures`.
+
+    ``fig`` is a matplotlib Figure, or a callable without arguments that builds one: a
+    child then builds it as well as drawing it, so this process spends no time on it.
+    """
     if _ACTIVE is None:
         return encode_png(fig, dpi)
     return _ACTIVE.submit(fig, dpi)

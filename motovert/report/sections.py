@@ -136,8 +136,11 @@ def graph(ctx):
 
     model = ctx.model
     tree = model.eom.tree
-    drawing = graph_plot(model.graph, model.layout, tree=tree)
-    drawing.subplots_adjust(left=0.02, right=0.78, top=0.94, bottom=0.02)
+    def drawing():
+        fig = graph_plot(model.graph, model.layout, tree=tree)
+        fig.subplots_adjust(left=0.02, right=0.78, top=0.94, bottom=0.02)
+        return fig
+
     html = figure(drawing, "the linear graph: solid edges are tree branches, dashed chords",
                   alt=f"linear graph of {model.name} with {len(model.graph.edges)} edges")
     text = model.sketch
@@ -222,10 +225,10 @@ def modes(ctx):
                   shape_rows, caption="undamped mode shapes (largest component +1)",
                   table_id="mode-shapes")
     geometry = vehicle_geometry(ctx.model, ctx.params)
-    html += figure(mode_shape_vehicle_plot(result, geometry),
+    html += figure(lambda: mode_shape_vehicle_plot(result, geometry),
                    "mode shapes drawn on the vehicle (side view, deformation scaled)",
                    alt="side views of the vehicle deformed in each mode")
-    html += figure(pole_map_plot(result), "poles in the s-plane with lines of constant "
+    html += figure(lambda: pole_map_plot(result), "poles in the s-plane with lines of constant "
                    "damping ratio and natural frequency",
                    alt="pole map of the passive vehicle")
     ctx.summarise("modes", "Modes", "; ".join(
@@ -239,7 +242,7 @@ def bode(ctx):
     from motovert.plotting.frequency import bode_plot
 
     per_wheel = transmissibility(ctx.model, ctx.params)
-    html = figure(bode_plot(per_wheel, max_points=300),
+    html = figure(lambda: bode_plot(per_wheel, max_points=300),
                   "transmissibilities from each road input, magnitude and phase",
                   alt="Bode plot of the transmissibilities from each road input")
     data = {"per_wheel": per_wheel.to_dict()}
@@ -254,7 +257,7 @@ def bode(ctx):
             for i in per_wheel.input_labels]
     if len(ctx.model.road_inputs) == 2:
         single = transmissibility(ctx.model, ctx.params, speed=ctx.speed)
-        html += figure(bode_plot(single, phase=False, max_points=300),
+        html += figure(lambda: bode_plot(single, phase=False, max_points=300),
                        f"one road seen by both wheels at V = {ctx.speed:g} m/s (exact "
                        f"wheelbase delay {single.delay_s * 1e3:.1f} ms; magnitude only: "
                        "the delay winds the phase round many times)",
