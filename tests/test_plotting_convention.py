@@ -120,3 +120,24 @@ def test_too_few_axes_is_an_input_error(results):
         mp.psd_plot(results["ride"], outputs=["acc_s", "travel"], ax=[ax, ax2])
     plt.close(fig)
     plt.close(other)
+
+
+def test_log_tick_labels_are_plain_text():
+    """Decades as plain text (no mathtext ``$10^{-5}$``), nothing between decades."""
+    from motovert.plotting._axes import log_label
+
+    assert [log_label(v) for v in (1e-5, 1e-3, 0.01, 1.0, 1000.0, 1e4, 1e12)] == [
+        "10\u207b\u2075", "10\u207b\u00b3", "0.01", "1", "1000", "10\u2074", "10\u00b9\u00b2"]
+    assert [log_label(v) for v in (2.0, 0.0, -1.0, float("inf"))] == ["", "", "", ""]
+    fig = mp.bode_plot(_bode_result())
+    fig.canvas.draw()
+    labels = [t.get_text() for ax in fig.axes for t in ax.get_yticklabels() + ax.get_xticklabels()]
+    assert labels and not any("$" in t for t in labels)
+    plt.close(fig)
+
+
+def _bode_result():
+    from motovert.frequency import frequency_response
+
+    return frequency_response("quarter_car", freq_hz=np.geomspace(0.5, 50.0, 30),
+                              outputs=["travel"], inputs=["road"])
