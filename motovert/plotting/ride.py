@@ -3,7 +3,7 @@
 import numpy as np
 
 from motovert.errors import InputError
-from motovert.plotting._axes import frequency_log_axes, panel_axes
+from motovert.plotting._axes import frequency_log_axes, log_label, panel_axes
 
 __all__ = ["psd_plot", "sweep_plot"]
 
@@ -156,7 +156,11 @@ def sweep_plot(result, metric="weighted_acc_wk", *, ax=None):
         name = result.road_classes[j]
         ax.plot(result.speeds, values[:, j],
                 label=f"class {name}" if name else f"Gd(n0) {result.gd_n0[j]:.3g} m^3")
-    ax.set_yscale("log" if np.all(values > 0) else "linear")
+    if np.all(values > 0):
+        import matplotlib.ticker as mt
+
+        ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(mt.FuncFormatter(log_label))  # plain text, no mathtext
     ax.set_xlabel("speed V [m/s]")
     ax.set_ylabel(label)
     ax.set_title(f"{result.model}: {metric} over speed and road")
