@@ -142,7 +142,7 @@ def theory_fragments():
     return out
 
 
-RULES = {"positive": "> 0", "nonnegative": ">= 0"}
+RULES = {"positive": "> 0", "nonnegative": ">= 0", "real": "finite"}
 
 
 def nomenclature_fragments():
