@@ -23,7 +23,7 @@ __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_
 
 #: The built-in models (the same as :data:`motovert.models.MODELS`, which the tests
 #: check; spelled here so the parser needs no model import).
-MODELS = ("motorcycle", "quarter_car", "half_car", "motorcycle_rider")
+MODELS = ("motorcycle", "quarter_car", "half_car", "motorcycle_rider", "motorcycle_inplane")
 
 
 def figure_types():

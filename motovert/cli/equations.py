@@ -32,11 +32,18 @@ def run(args):
                    ("M", "C", "K", "E_road", "E_road_vel", "E_force")},
         "latex": {"nonlinear": model.raw_eom.latex(), "linear": lin.latex()},
     }
+    figures = model.characteristics() if model.default_set else []
+    if figures:
+        payload["characteristics"] = {name: {"value": value, "unit": unit, "meaning": what}
+                                      for name, value, unit, what in figures}
+    lines = [f"  {name} = {value:.6g} {unit}  ({what})" for name, value, unit, what in figures]
+    head = ([f"at the static position of set {model.default_set!r}:", *lines, ""]
+            if lines else [])
     if args.latex:
-        text = model.raw_eom.summary_latex() + "\n\n" + lin.latex()
+        text = "\n".join(head) + model.raw_eom.summary_latex() + "\n\n" + lin.latex()
     else:
         preloads = [f"  {k} = {v}" for k, v in model.preloads.items()]
-        text = "\n".join([model.raw_eom.summary(),
+        text = "\n".join([*head, model.raw_eom.summary(),
                           "with the static preloads (q = 0 is the static equilibrium):",
                           *preloads, "", "linearised about the static equilibrium:",
                           *(f"{k} = {getattr(lin, k)}" for k in

@@ -59,7 +59,7 @@ class PlanarStructure:
         self.kin = kin
         self.n, self.n_road, self.n_force = len(coordinates), len(road_names), len(force_names)
         self.road = [sp.Symbol(r) for r in road_names]
-        order = [str(x).removesuffix("__joint") for x in kin.p]
+        order = list(kin.names)
         # equation order: the user's coordinate order; kin.p is in tree order
         self.perm = [order.index(c) for c in coordinates]
         #: the equation rows in tree order (for the triangular inverse of dphi/dp)
@@ -217,7 +217,7 @@ class PlanarStructure:
         for grad, hess in phis:
             flat += [*grad, *[x for row in hess for x in row]]
         args = [*self.p, *self.road, *self.geometry]
-        q = [sp.Symbol(str(x).removesuffix("__joint")) for x in self.p]
+        q = [sp.Symbol(self.kin.names[i]) for i in self.perm]
         inverse = [self.kin.psi.get(x, qx) for x, qx in zip(self.p, q, strict=True)]
         return (_flat(args, flat), _flat([*q, *self.geometry], inverse) if self.n else None)
 
@@ -388,6 +388,110 @@ class PlanarEquations(EquationsOfMotion):
 
     def linearize(self):
         return PlanarLinearModel(self)
+
+    def _rows(self):
+        rows, sub = self._build("kinematics")["rows"], self.substitution
+        if not sub:
+            return rows
+        return [(m, v.xreplace(sub), [x.xreplace(sub) for x in grad],
+                 [x.xreplace(sub) for x in grad_r], g.xreplace(sub))
+                for m, v, grad, grad_r, g in rows]
+
+    @property
+    def mass_matrix(self):
+        """``M(q) = sum_k m_k (dm_k/dq)(dm_k/dq)^T`` over the inertia measures (sympy)."""
+        n = len(self.coordinates)
+        M = sp.zeros(n, n)
+        for m, _, grad, _, _ in self._rows():
+            mi = sp.sympify(m.constants[0]).xreplace(self.substitution)
+            if mi != 0:
+                a = sp.Matrix(grad)
+                M += mi * a * a.T
+        return M
+
+    @property
+    def forcing(self):
+        """``f(q, q', inputs)`` of ``M(q) q'' = f``: the measures' forces without the
+        inertia of the accelerations, ``sum_k g_k(q'' = 0) dm_k/dq``."""
+        zero = dict.fromkeys(self.signals.qdd, 0)
+        n = len(self.coordinates)
+        f = [sp.Integer(0)] * n
+        for _, _, grad, _, g in self._rows():
+            g0 = g.xreplace(zero)
+            f = [fi + g0 * gi if gi != 0 else fi for fi, gi in zip(f, grad, strict=True)]
+        return sp.Matrix(n, 1, f)
+
+    # -- printing in the branch form: compact, in the joint variables ------------------------
+    def _measure_symbol(self, m):
+        return sp.Symbol(f"{m.label}_{m.edge.name}")
+
+    def measures(self):
+        """Every chord's measure (a length, a height difference, a CG coordinate) as an
+        expression of the joint variables: ``{symbol: expression}``."""
+        back, sub = self.structure.back, self.substitution
+        return {self._measure_symbol(m): sp.sympify(m.value).xreplace(back).xreplace(sub)
+                for m in self.structure.measures}
+
+    def joint_variables(self):
+        """The joint variables of the measured joints in closed form of the coordinates."""
+        back = self.structure.back
+        return {p: e.xreplace(back) for p, e in self.structure.kin.psi.items()}
+
+    def equations(self):
+        """The equations of motion in the branch (virtual-work) form, one per coordinate:
+        ``sum_k g_k dm_k/dq_i = 0`` with the measures' forces ``g_k`` (their terminal
+        equations in :meth:`compact_terminal_equations`)."""
+        out = []
+        for i, q in enumerate(self.signals.q):
+            terms = [sp.Symbol(f"g_{m.label}_{m.edge.name}") *
+                     sp.Derivative(sp.Function(str(self._measure_symbol(m)))(q), q)
+                     for m, _, grad, _, _ in self._rows() if grad[i] != 0]
+            out.append(sp.Eq(sp.Add(*terms), 0, evaluate=False))
+        return out
+
+    def compact_terminal_equations(self):
+        """``g_k = F0 - k (m - m_ref) - c m' - m m'' (+ u)`` of every measure."""
+        out = {}
+        for m in self.structure.measures:
+            x = self._measure_symbol(m)
+            mi, c, k, f0 = (sp.sympify(v).xreplace(self.substitution) for v in m.constants)
+            ref = sp.sympify(m.ref).xreplace(self.structure.back)
+            g = f0 - k * (x - ref) - c * sp.Symbol(f"{x}_dot") - mi * sp.Symbol(f"{x}_ddot")
+            if m.force is not None:
+                g += self.signals.force[m.force]
+            out[f"{m.edge.name}:{m.label}"] = sp.Eq(sp.Symbol(f"g_{x}"), g, evaluate=False)
+        return out
+
+    def latex(self):
+        return " \\\\\n".join(sp.latex(eq) for eq in self.equations())
+
+    def summary(self):
+        """Tree, circuit matrix, joint variables, measures, terminal equations, the EOM."""
+        tr = self.tree
+        B = tr.circuit_matrix()
+        lines = [str(tr), "", "circuit matrix B (chord poses = B branch poses, x, z, theta "
+                 "alike):", "  " + " ".join(tr.branch_names)]
+        lines += [f"  {c.name}: {' '.join(str(v) for v in row)}"
+                  for c, row in zip(tr.chords, B, strict=True)]
+        lines += ["", "joint variables of the measured joints:"]
+        lines += [f"  {p} = {e}" for p, e in self.joint_variables().items()]
+        lines += ["", "measures of the chords:"]
+        lines += [f"  {k} = {v}" for k, v in self.measures().items()]
+        lines += ["", "terminal equations:"]
+        lines += [f"  {eq.lhs} = {eq.rhs}" for eq in self.compact_terminal_equations().values()]
+        lines += ["", str(self)]
+        return "\n".join(lines)
+
+    def summary_latex(self):
+        terminal = " \\\\\n".join(sp.latex(eq) for eq in
+                                     self.compact_terminal_equations().values())
+        return "\n\n".join([self.tree.to_latex(), terminal, self.latex()])
+
+    def __str__(self):
+        lines = [f"equations of motion of {self.graph.name or 'the graph'} (coordinates "
+                 f"{', '.join(self.coordinates)}), branch form:"]
+        lines += [f"  {eq.lhs} = 0" for eq in self.equations()]
+        return "\n".join(lines)
 
     def _pose(self, key):
         parts, sub = self._build("kinematics")[key], self.substitution

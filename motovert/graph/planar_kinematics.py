@@ -82,6 +82,8 @@ class Kinematics:
     measures : list of Measure
     variables : dict of str -> sympy.Symbol or dict
         Each joint's variable (a floating joint's by direction).
+    names : list of str
+        The coordinate of each joint variable (the order of ``p``).
     back : dict of sympy.Dummy -> sympy.Expr
         The geometric placeholders (an arm's components, a reference length) in the
         parameters: every expression above holds them, ``xreplace(back)`` restores.
@@ -97,6 +99,7 @@ class Kinematics:
     measures: list
     variables: dict
     back: dict
+    names: list
 
 
 def _order_branches(graph, branches):
@@ -170,7 +173,8 @@ def planar_kinematics(graph, tree, road_names, force_names):
             coordinate.update({c: sp.Symbol(c) for c in e.coordinates().values()})
         elif isinstance(e, (RevoluteJoint, PrismaticJoint)):
             q = sp.Symbol(e.coordinate)
-            p = q if e.measure is None else sp.Symbol(f"{e.coordinate}__joint")
+            word = "s" if isinstance(e, PrismaticJoint) else "beta"
+            p = q if e.measure is None else sp.Symbol(f"{word}_{e.name}")
             variable_of[e.name] = p
             coordinate[e.coordinate] = p
             if e.measure is not None:
@@ -198,7 +202,7 @@ def planar_kinematics(graph, tree, road_names, force_names):
                                        force_index, back)
     return Kinematics(p=p, phi=phi, psi=psi, position=position, angle=angle,
                       branch_across=across, chord_across=chord_across, measures=measures,
-                      variables=variable_of, back=back)
+                      variables=variable_of, back=back, names=names)
 
 
 def _measured(graph, joint, p, q, position, angle, rest, inputs, back):

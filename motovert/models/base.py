@@ -73,10 +73,14 @@ class VehicleModel:
         Node positions ``{node: (x, y)}`` for drawing the graph.
     gravity : float, optional
         The value of the graph's symbol ``g`` [m/s^2] (default :data:`STANDARD_GRAVITY`).
+    characteristics : callable, optional
+        ``characteristics(model, parameter_set) -> [(name, value, unit, description)]``:
+        static figures the report and ``motovert equations`` state (wheel rates ...).
     """
 
     def __init__(self, name, graph, preloads, schema, sets, default_set, coordinate_order,
-                 outputs, wheelbase=None, sketch="", layout=None, gravity=STANDARD_GRAVITY):
+                 outputs, wheelbase=None, sketch="", layout=None, gravity=STANDARD_GRAVITY,
+                 characteristics=None):
         self.name, self.graph, self.schema = name, graph, schema
         #: Acceleration of gravity [m/s^2]: the value of the symbol ``g`` in the graph.
         self.gravity = check_positive(gravity, "g", "m/s^2", label="gravity")
@@ -92,6 +96,7 @@ class VehicleModel:
         self.wheelbase = None if wheelbase is None else as_expression(
             wheelbase, where=f"wheelbase of model {name!r} [m]", error=InputError)
         self._make_outputs = outputs
+        self._characteristics = characteristics
 
     @cached_property
     def outputs(self):
@@ -217,6 +222,13 @@ class VehicleModel:
         if self.default_set is None:
             return {}
         return self.params(self.default_set).to_dict()
+
+    def characteristics(self, params=None):
+        """Named static characteristics of the model at a parameter set (e.g. wheel rates):
+        a list of ``(name, value, unit, description)``, empty for models without any."""
+        if self._characteristics is None:
+            return []
+        return list(self._characteristics(self, self.params(params)))
 
     # -- outputs ------------------------------------------------------------------------------
     def check_outputs(self, names):

@@ -51,7 +51,7 @@ from motovert.models.base import Output, VehicleModel
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "PRELOADS", "motorcycle_inplane_graph", "inplane_outputs",
-           "wheel_rates", "build"]
+           "wheel_rates", "characteristics", "build"]
 
 SCHEMA = Schema("motorcycle_inplane", {
     "m_s": Spec("frame mass (chassis, engine, tank, rider held rigidly)", "kg"),
@@ -240,12 +240,27 @@ def wheel_rates(values, shock_preload):
             "rear": elastic - shock_preload * d2l}
 
 
+def characteristics(model, pset):
+    """Both wheel rates and the rear motion ratio at the static position (see
+    :func:`wheel_rates`), for the report and ``motovert equations``."""
+    values = pset.to_dict()
+    rates = wheel_rates(values, model.static_loads(pset)["forces"]["K3"])
+    return [
+        ("front wheel rate", rates["front"], "N/m", "k_sf / cos^2(epsilon), frame held"),
+        ("rear motion ratio", rates["motion_ratio_rear"], "-",
+         "|dL_shock / dz_axle|, frame held"),
+        ("rear wheel rate, elastic", rates["rear_elastic"], "N/m", "k_sr MR^2"),
+        ("rear wheel rate", rates["rear"], "N/m",
+         "k_sr MR^2 - F_sr d2L/dz^2 (the shock preload's geometric term added)"),
+    ]
+
+
 def build():
     """Build the in-plane motorcycle (formulated once; use :func:`motovert.models.get_model`)."""
     return VehicleModel(
         "motorcycle_inplane", motorcycle_inplane_graph(), list(PRELOADS), SCHEMA, SETS,
         "sport", ["z_s", "theta", "z_uf", "z_ur"], inplane_outputs,
-        wheelbase=sp.Symbol("p"), sketch=__doc__,
+        wheelbase=sp.Symbol("p"), sketch=__doc__, characteristics=characteristics,
         layout={"Q": (0.7, -0.3), "E": (0.7, 0.62), "Ff": (1.405, 0.295), "Ft": (1.28, 0.56),
                 "P": (0.568, 0.425), "A": (0.375, 0.68), "Cr": (0.0, 0.31),
                 "B": (1.45, 0.2), "S": (0.5, 0.42), "SG": (0.284, 0.37), "C": (0.0, 0.2),
