@@ -171,6 +171,9 @@ class FloatingJoint(_Planar, Element):
         for d in DIRECTIONS:
             _name_or_none(getattr(self, d), f"coordinate {d}", what)
 
+    def parameters(self):
+        return {"x0": self.r0[0], "z0": self.r0[1]}
+
     def coordinates(self):
         """``{direction: coordinate name}`` of the free motions."""
         return {d: getattr(self, d) for d in DIRECTIONS if getattr(self, d)}
@@ -231,6 +234,9 @@ class PrismaticJoint(_Planar, Element):
         _name_or_none(self.coordinate, "coordinate", what)
         _name_or_none(self.measure, "measure", what)
 
+    def parameters(self):
+        return {"axis_x": self.axis[0], "axis_z": self.axis[1]}
+
 
 @dataclass(frozen=True)
 class PlanarMotionDriver(_Planar, MotionDriver):
@@ -247,6 +253,9 @@ class PlanarMotionDriver(_Planar, MotionDriver):
         what = f"motion driver {self.name!r}"
         _direction(self.direction, what)
         object.__setattr__(self, "r0", _vector(self.r0, "r0", what))
+
+    def parameters(self):
+        return {"x0": self.r0[0], "z0": self.r0[1]}
 
 
 @dataclass(frozen=True)
@@ -304,7 +313,7 @@ class RotationalSpringDamper(_Planar, Element):
         object.__setattr__(self, "preload", _signed(self.preload, "preload", "N m", what))
 
     def parameters(self):
-        return {"k": self.k, "c": self.c, "preload": self.preload}
+        return {"k_theta": self.k, "c_theta": self.c, "preload_theta": self.preload}
 
 
 @dataclass(frozen=True)

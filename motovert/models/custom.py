@@ -69,6 +69,11 @@ FIELD_UNITS = {
     "z0": ("upward offset", "m", "real"),
     "preload": ("preload", "N", "real"),
     "value": ("force", "N", "real"),
+    "axis_x": ("axis component", "-", "real"),
+    "axis_z": ("axis component", "-", "real"),
+    "k_theta": ("torsional stiffness", "N m/rad", "positive"),
+    "c_theta": ("torsional damping", "N m s/rad", "nonnegative"),
+    "preload_theta": ("preload torque", "N m", "real"),
 }
 
 GRAVITY = sp.Symbol("g")
@@ -132,7 +137,7 @@ def model_from_graph(graph, *, name=None, parameters=None, sets=None, default_se
         For a bad parameter set, default or gravity.
     """
     if isinstance(graph, Mapping):
-        graph = LinearGraph.from_dict(graph)
+        graph = LinearGraph.from_dict(graph)  # a PlanarGraph with ``planar = true``
     if not isinstance(graph, LinearGraph):
         raise GraphError(f"model_from_graph needs a LinearGraph or a mapping, got "
                          f"{type(graph).__name__}")
@@ -245,8 +250,9 @@ def _schema(name, graph, preload_names, overrides):
                 continue
             if key not in order:
                 order.append(key)
-            coeff = expr / sym
-            if field in FIELD_UNITS and coeff.is_number:  # the field IS (a multiple of) it
+            # the field is a sum of numeric multiples of it and others (``x_A - x_P``):
+            # it has the field's unit
+            if field in FIELD_UNITS and sp.diff(expr, sym).is_number:
                 found.setdefault(key, []).append((edge.name, field))
     if not isinstance(overrides, Mapping):
         raise GraphError(f"model {name!r}: parameters must be a table of KEY = {{unit, "
@@ -341,6 +347,9 @@ def _default_outputs(model):
         out.append(Output(f"height_{node}", eom.height[node], "m",
                           f"vertical displacement of node {node!r} from static"))
     for edge in model.graph.edges:
+        if model.graph.planar:
+            out += _planar_edge_outputs(eom, edge)
+            continue
         across = "height of the head above the tail" if not isinstance(edge, MotionDriver) \
             else "prescribed displacement"
         if isinstance(edge, RigidArm):
@@ -349,6 +358,42 @@ def _default_outputs(model):
                        f"across variable of edge {edge.name!r} ({across}), from static"),
                 Output(f"through_{edge.name}", eom.through[edge.name], "N",
                        f"through variable of edge {edge.name!r} (force on its head)")]
+    return out
+
+
+_RAD = ("revolute_joint", "rotational_spring_damper")
+
+
+def _planar_edge_outputs(eom, edge):
+    """A planar edge's across variable (a length change, a height difference, a joint's
+    slide or rotation) and, for the force elements and drivers, its through variable."""
+    unit = "rad" if edge.kind in _RAD else "m"
+    out = [Output(f"across_{edge.name}", eom.across[edge.name], unit,
+                  f"across variable of {edge.kind.replace('_', ' ')} {edge.name!r}, from static")]
+    if edge.name in eom.through:
+        out.append(Output(f"through_{edge.name}", eom.through[edge.name],
+                          "N m" if unit == "rad" else "N",
+                          f"through variable of edge {edge.name!r} (its force)"))
+    return out
+
+
+def _acceleration(height, signals):
+    """Second time derivative of an expression of q: sum h_q q'' + h_qq q' q'."""
+    q, qd, qdd = signals.q, signals.qd, signals.qdd
+    grad = [sp.diff(height, x) for x in q]
+    return sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)],
+                  *[sp.diff(grad[i], q[j]) * qd[i] * qd[j]
+                    for i in range(len(q)) for j in range(len(q))])
+
+
+def _planar_body_outputs(model, chosen):
+    """``acc_s`` and (for a rigid body) ``acc_theta`` of a planar body's centre node."""
+    eom = model.eom
+    out = [Output("acc_s", _acceleration(eom.height[chosen.head], eom.signals), "m/s^2",
+                  f"vertical acceleration of the body {chosen.name!r} at its centre")]
+    if getattr(chosen, "I", None) is not None:
+        out.append(Output("acc_theta", _acceleration(eom.angle[chosen.head], eom.signals),
+                          "rad/s^2", f"pitch acceleration of the body {chosen.name!r}"))
     return out
 
 
@@ -362,8 +407,9 @@ def _body_outputs(model, body):
     """
     edges = model.graph.edges
     if body is None:
-        chosen = next((e for e in edges if isinstance(e, Body)), None) or next(
-            (e for e in edges if isinstance(e, Mass)), None)
+        chosen = next((e for e in edges if isinstance(e, Body) or getattr(e, "KIND", "")
+                       == "body"), None) or next((e for e in edges if isinstance(e, Mass)),
+                                                 None)
     else:
         chosen = next((e for e in edges if e.name == body and isinstance(e, Mass)), None)
         if chosen is None:
@@ -372,6 +418,8 @@ def _body_outputs(model, body):
                              f"body edge; valid: {', '.join(masses)}")
     if chosen is None:
         return []
+    if model.graph.planar:
+        return _planar_body_outputs(model, chosen)
     signals = model.eom.signals
     qdd = dict(zip((q.name for q in signals.q), signals.qdd, strict=True))
     coordinate = chosen.coordinate or f"z_{chosen.head}"

@@ -66,6 +66,8 @@ def vehicle_geometry(model, params=None):
 
     values = {sp.Symbol(k): float(v) for k, v in model.params(params).to_dict().items()
               if isinstance(v, (int, float))}
+    if model.graph.planar:
+        return _planar_geometry(model, values)
     edges = model.graph.edges
     x_of, body, pitch = {}, None, None
     for e in edges:
@@ -93,6 +95,27 @@ def vehicle_geometry(model, params=None):
                     wheels.append((x_of[far], None))
     wheels = sorted(set(wheels), key=lambda w: w[0])
     return {"body": body, "pitch": pitch, "wheels": wheels}
+
+
+def _planar_geometry(model, values):
+    """The same for a planar graph: the first floating joint's heave and pitch at its node,
+    the wheels at the tyres' wheel centres (their reference x relative to that node), each
+    with the coordinate of the joint that measures its height (None: not a coordinate)."""
+    import sympy as sp
+
+    edges = model.graph.edges
+    joint = next((e for e in edges if e.kind == "floating_joint"), None)
+    rest = {x: 0 for x in [*model.eom.signals.q, *model.eom.signals.road]}
+
+    def x_of(node):
+        return float(sp.sympify(model.eom.position[node][0]).xreplace(rest).subs(values))
+
+    origin = x_of(joint.head) if joint is not None else 0.0
+    measured = {e.measure: e.coordinate for e in edges if getattr(e, "measure", None)}
+    wheels = sorted((x_of(e.head) - origin, measured.get(e.head)) for e in edges
+                    if e.kind == "tire")
+    return {"body": joint.z if joint is not None else None,
+            "pitch": joint.theta if joint is not None else None, "wheels": wheels}
 
 
 def _draw_vehicle(ax, geometry, shape, scale, **style):
