@@ -44,7 +44,9 @@ def test_interface_is_the_issues(bike):
     assert sorted(bike.schema) == sorted(PARAMS)
     assert bike.road_inputs == ["road_front", "road_rear"]
     assert bike.force_inputs == ["force_front", "force_rear"]
-    assert sorted(bike.output_names) == sorted(OUTPUTS)
+    # the issue's outputs, plus the vertical motorcycle's z_front and z_rear (the frame above
+    # the axles, which the active-suspension sensors measure)
+    assert sorted(bike.output_names) == sorted([*OUTPUTS, "z_front", "z_rear"])
     assert bike.default_set == "sport"
     # the sport set is the reference's SPORT geometry and reasoning, key for key
     assert SETS["sport"][0] == pytest.approx(SPORT, rel=1e-12)
@@ -61,7 +63,14 @@ def _compare(bike, values):
     for mine, theirs in (("K4", "P_sf"), ("K3", "P_sr"), ("K1", "P_tf"), ("K2", "P_tr")):
         assert loads[mine] == pytest.approx(ref["preloads"][theirs], rel=1e-10)
     rows = bike.output_maps(num)
+    z_front, z_rear = (bike.output_names.index(n) for n in ("z_front", "z_rear"))
+    wheel_front = ref["outputs"]["wheel_travel_front"]["q"][0] + [0, 0, 1, 0]
+    wheel_rear = ref["outputs"]["wheel_travel_rear"]["q"][0] + [0, 0, 0, 1]
+    assert np.allclose(rows["q"][z_front], wheel_front, atol=1e-12)
+    assert np.allclose(rows["q"][z_rear], wheel_rear, atol=1e-12)
     for i, name in enumerate(bike.output_names):
+        if name in ("z_front", "z_rear"):
+            continue
         for key in ("q", "qd", "qdd", "road", "road_vel", "force"):
             theirs = ref["outputs"][name][key][0]
             # complex-step rows are exact to rounding; entries up to ~1e5 N/m

@@ -343,3 +343,18 @@ def test_bad_planar_graphs_are_refused_naming_the_culprit():
     H.add(PlanarMass("M", "Q", "A", m=1.0))
     with pytest.raises(GraphError, match="horizontal axis"):
         formulate(H)
+
+
+def test_user_guide_trailing_arm_equals_the_reference():
+    """The user guide's planar example, run as printed, against the reference."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "user_guide.md").read_text("utf-8")
+    section = text[text.index("### A planar mechanism"):text.index("### What the engine")]
+    code = section.split("```{code-block} python\n", 1)[1].split("```", 1)[0]
+    namespace = {}
+    exec(compile(code, "user_guide.md", "exec"), namespace)  # noqa: S102 - our own docs
+    num = namespace["trailing_arm"].numeric("example")
+    ref = trailing_arm_numeric(EXAMPLE)
+    for key in ("M", "C", "K", "E_road", "E_road_vel", "E_force"):
+        assert np.max(np.abs(getattr(num, key) - ref[key])) <= 1e-10 * np.max(np.abs(ref[key]))

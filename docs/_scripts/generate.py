@@ -142,7 +142,15 @@ def theory_fragments():
     return out
 
 
-RULES = {"positive": "> 0", "nonnegative": ">= 0"}
+RULES = {"positive": "> 0", "nonnegative": ">= 0", "real": "any"}
+
+
+def _preload(key, value):
+    """A preload as ``key = $latex$``, or just its name where the closed form is long (the
+    in-plane bike's, through its geometry: ``motovert equations`` prints it)."""
+    if sp.count_ops(value) > 40:
+        return f"`{key}` (solved from the statics)"
+    return f"`{key}` = ${sp.latex(value)}$"
 
 
 def nomenclature_fragments():
@@ -164,7 +172,7 @@ def nomenclature_fragments():
         rows.append([f"`{name}`", ", ".join(f"`{c}`" for c in model.coordinates),
                      ", ".join(f"`{r}`" for r in model.road_inputs),
                      ", ".join(f"`{f}`" for f in model.force_inputs),
-                     ", ".join(f"`{k}` = ${sp.latex(v)}$" for k, v in model.preloads.items())])
+                     ", ".join(_preload(k, v) for k, v in model.preloads.items())])
     out["signals"] = _table(["model", "coordinates q", "road inputs [m]", "force inputs [N]",
                              "static preloads [N]"], rows)
 

@@ -108,6 +108,9 @@ CORNERS = {
 }
 #: The rider model has the motorcycle's corners (the rider sits on the frame, not on them).
 CORNERS["motorcycle_rider"] = CORNERS["motorcycle"]
+#: The in-plane bike: the actuators act along the fork axis and the shock line, in parallel
+#: with them; the travels are the fork's and the shock's extensions.
+CORNERS["motorcycle_inplane"] = CORNERS["motorcycle"]
 
 
 def corners(model):

@@ -165,7 +165,9 @@ def motorcycle_inplane_graph(name="motorcycle_inplane"):
 
 
 def inplane_outputs(model):
-    """The named outputs of a model built on :func:`motorcycle_inplane_graph`."""
+    """The named outputs of a model built on :func:`motorcycle_inplane_graph`: the issue's
+    fourteen and, as in the vertical motorcycle, ``z_front`` and ``z_rear`` (the frame above
+    the axles: what the skyhook and the active-suspension sensors measure)."""
     eom = model.eom
     s = {x.name: x for x in [*eom.signals.q, *eom.signals.qdd]}
     return [
@@ -173,6 +175,10 @@ def inplane_outputs(model):
         Output("theta", s["theta"], "rad", "frame pitch angle, positive nose-up"),
         Output("z_uf", s["z_uf"], "m", "front axle vertical displacement"),
         Output("z_ur", s["z_ur"], "m", "rear axle vertical displacement"),
+        Output("z_front", eom.height["Ff"], "m",
+               "frame vertical displacement at the front axle's static position"),
+        Output("z_rear", eom.height["Cr"], "m",
+               "frame vertical displacement at the rear axle's static position"),
         Output("acc_s", s["z_s_ddot"], "m/s^2", "frame vertical acceleration at its centre of "
                "mass"),
         Output("acc_theta", s["theta_ddot"], "rad/s^2", "frame pitch acceleration"),

@@ -125,10 +125,17 @@ def parameters(ctx):
                    Column("static compression", "m")], load_rows,
                   caption="static loads (the preloads that make q = 0 the equilibrium)",
                   table_id="static-loads")
+    figures = ctx.model.characteristics(ctx.params)
+    if figures:  # e.g. the in-plane bike's wheel rates and rear motion ratio
+        html += table([Column("characteristic"), Column("value"), Column("unit"),
+                       Column("meaning")], [(n, v, u, w) for n, v, u, w in figures],
+                      caption="at the static position (frame held)",
+                      table_id="characteristics")
     ctx.summarise("parameters", "Model", f"{ctx.model.name}, parameter set "
                   f"'{ctx.params.name}' ({len(rows)} parameters, coordinates "
                   f"{', '.join(ctx.model.coordinates)})")
-    return html, {"values": ctx.params.to_dict(), "static_loads": loads}
+    return html, {"values": ctx.params.to_dict(), "static_loads": loads,
+                  "characteristics": {n: {"value": v, "unit": u} for n, v, u, _ in figures}}
 
 
 def graph(ctx):
@@ -175,9 +182,21 @@ def equations(ctx):
             f"q = ({escape(q)}), as derived from the graph (dots: time derivatives):</p>")
     html += math_block(equation_rows(m.raw_eom.equations()), "equations of motion")
     t = sp.Symbol("t")
+    planar = m.graph.planar
+    if planar:  # closed forms through the whole geometry: the numbers of this set instead
+        html += ("<p>The measures m_k of the chords (lengths along the lines of action, "
+                 "heights) are exact functions of the joint variables; each g_k is its "
+                 "terminal equation (see motovert equations).  Static preloads and the "
+                 f"linear matrices below are evaluated for the set '{escape(ctx.params.name)}'"
+                 ".</p>")
+        num = m.numeric(ctx.params)
+        values = {sp.Symbol(k): v for k, v in m.values(ctx.params).items()}
+        rows = [sp.Eq(k, sp.Float(float(sp.sympify(v).xreplace(values)), 6))
+                for k, v in m.preloads.items()]
+    else:
+        rows = [sp.Eq(k, v) for k, v in m.preloads.items()]
     html += "<p>Static preloads (the spring and tyre forces at the static equilibrium):</p>"
-    html += math_block(equation_rows([sp.Eq(k, v) for k, v in m.preloads.items()], t),
-                       "static preloads")
+    html += math_block(equation_rows(rows, t), "static preloads")
     html += ("<p>Linearised about the static equilibrium "
              "(r: road inputs, u: actuator forces):</p>")
     form = ("<mi>M</mi><mover accent='true'><mi>q</mi><mo>\u00a8</mo></mover><mo>+</mo>"
@@ -196,6 +215,8 @@ def equations(ctx):
         mat = getattr(lin, key)
         if mat.shape[1] == 0:
             continue
+        if planar:
+            mat = sp.Matrix(getattr(num, key)).applyfunc(lambda x: sp.Float(x, 6))
         name = (f"<msub><mi>{sym[0]}</mi><mi>{sym[2:]}</mi></msub>" if "_" in sym
                 else f"<mi>{sym}</mi>")
         html += math_block(matrix_equation(name, mat), f"matrix {key}")

@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import ConvergenceError, InputError
-from motovert.graph import ForceDriver, LinearGraph, Tire, formulate
+from motovert.graph import Tire, formulate
 from motovert.graph.linear import lambdify_array
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
 from motovert.simulate._integrate import FAST_METHODS, integrate
@@ -70,10 +70,10 @@ class NonlinearSystem:
 def _tyre_graph(model, symbols):
     """A copy of the model's graph with each tyre replaced by a force driver."""
     g0 = model.graph
-    graph = LinearGraph(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
+    graph = type(g0)(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
     for edge in g0.edges:
-        if isinstance(edge, Tire):
-            graph.add(ForceDriver(edge.name, edge.tail, edge.head, input=symbols[edge.name]))
+        if isinstance(edge, Tire):  # the graph's own kind of force driver (vertical, planar)
+            graph.add(g0.tyre_as_force(edge, symbols[edge.name]))
         else:
             graph.add(edge)
     return graph
