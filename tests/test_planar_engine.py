@@ -120,7 +120,7 @@ def test_pendulum_on_a_torsion_spring():
     """A bar on a pin with a torsion spring, its CG at (l cos a, l sin a): K = k - m g l sin a
     ... written by hand from V = k phi^2/2 + m g l sin(a + phi) (the weight's geometric
     stiffness on a turning arm), M = I + m l^2; the preload balances the weight."""
-    m, I, k, l, g, T0 = S("m I k l g T_0")
+    m, I, k, l, g, T0 = S("m I k l g T_0")  # noqa: E741 - the physics symbol
     a = sp.Rational(1, 3)
     G = PlanarGraph("Q", nodes=["P", "CG"])
     G.add(RevoluteJoint("J", "Q", "P", coordinate="phi"))

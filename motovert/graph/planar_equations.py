@@ -14,7 +14,20 @@ __all__ = ["planar_outputs", "planar_equations"]
 
 
 def _to_q(structure):
-    return dict(structure.kin.psi)
+    """Each measured joint's variable as an implemented function of the coordinates (and
+    the geometry it needs): ``s_Jf -> s_Jf(z_s, theta, z_uf, ...)``.  Expressions then hold
+    one call where the closed form would be copied into every term (the trees stay small,
+    lambdify and cse stay fast); numerically the call is the closed form (it also takes
+    complex arguments, for complex-step derivatives)."""
+    from sympy.utilities.lambdify import implemented_function
+
+    out = {}
+    for p, closed in structure.kin.psi.items():
+        closed = sp.sympify(closed).xreplace(structure.back)
+        args = sorted(closed.free_symbols, key=lambda x: x.name)
+        numeric = sp.lambdify(args, closed, modules="numpy")
+        out[p] = implemented_function(str(p), numeric)(*args)
+    return out
 
 
 def _jacobian_maps(structure):
@@ -41,7 +54,7 @@ def planar_outputs(structure, signals):
     """
     from motovert.graph.planar_formulation import _full, _hessian
 
-    kin, sub = structure.kin, _to_q(structure)
+    kin, sub = structure.kin, structure.to_q
     p, n = structure.p, structure.n
     qd, qdd = signals.qd, signals.qdd
     road, road_vel = signals.road, signals.road_vel

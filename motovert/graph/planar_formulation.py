@@ -112,6 +112,14 @@ class PlanarStructure:
             back = new
         return back
 
+    @cached_property
+    def to_q(self):
+        """The measured joints' variables as functions of the coordinates (see
+        :func:`motovert.graph.planar_equations._to_q`)."""
+        from motovert.graph.planar_equations import _to_q
+
+        return _to_q(self)
+
     def restore(self, expr):
         """``expr`` with the geometric placeholders replaced by their parameters."""
         return sp.sympify(expr).xreplace(self.back)

@@ -118,7 +118,9 @@ def nonlinear_system(model):
     for o in model.outputs.values():
         expr = sp.sympify(o.expr)
         for load, f in zip(loads, F, strict=True):
-            if sp.expand(expr - load) == 0:
+            # equal loads are equal trees; expand only small ones (expanding a planar
+            # model's exact output through its closed-form joint variables explodes)
+            if expr == load or (sp.count_ops(expr) < 400 and sp.expand(expr - load) == 0):
                 expr = f
                 break
         out_exprs.append(expr)
