@@ -59,3 +59,22 @@ def test_report(capsys, tmp_path):
     run(capsys, "report", *MODEL, "--out", str(out))
     html = out.read_text(encoding="utf-8")
     assert "front wheel rate" in html and "rear motion ratio" in html
+
+
+def test_nonlinear_equations_agree_with_the_linear_model_on_a_small_bump():
+    """On a 1 mm bump the exact equations stay within the linear regime: every output's
+    peak agrees with the linear simulation's to 2 % of its range (the nonlinear terms are
+    of the order amplitude / geometry ~ 1e-3 relative; RK45 at rtol 1e-6 adds far less)."""
+    import numpy as np
+
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    bike = get_model("motorcycle_inplane")
+    road = CosineBump(0.001, 0.5)
+    runs = [simulate(bike, road=road, speed=10.0, duration=0.8, nonlinear=flag)
+            for flag in (False, True)]
+    for name in ("z_s", "theta", "z_uf", "z_ur", "travel_rear", "tire_force_front"):
+        lin, non = (np.asarray(r.outputs[name]) for r in runs)
+        scale = np.ptp(lin)
+        assert np.max(np.abs(non - lin)) < 0.02 * scale, name

@@ -316,8 +316,8 @@ def test_nonlinear_equations_linearise_to_the_assembled_matrices(trailing_arm):
             jac[:, j] = np.imag(fn(*[x for g in point for x in g], *pv)) / 1e-30
         assert np.allclose(jac, getattr(num, key), rtol=1e-9, atol=1e-9 * np.abs(jac).max())
     rest = {x: 0 for g in groups for x in g}
-    mass = eom.mass_matrix.xreplace(rest).xreplace({p: values[p.name] for p in params})
-    assert np.allclose(np.array(mass.evalf(), dtype=float), num.M, rtol=1e-12)
+    mass = sp.lambdify(params, eom.mass_matrix.xreplace(rest), "numpy")(*pv)
+    assert np.allclose(np.asarray(mass, dtype=float), num.M, rtol=1e-12)
 
 
 def test_bad_planar_graphs_are_refused_naming_the_culprit():

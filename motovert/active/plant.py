@@ -283,8 +283,14 @@ def relative_model(model, params=None):
     for i, out in enumerate(model.output_names):
         Yq, Yqd, Yqdd = maps["q"][i], maps["qd"][i], maps["qdd"][i]
         road_part = Yq @ S + maps["road"][i]
-        if np.any(np.abs(road_part) > 1e-9 * scale):
-            continue  # an absolute position: it needs the road heights
+        # an absolute position needs the road heights: skip it.  A travel of a planar bike
+        # keeps a small static part on a tilted road (the frame pitches about its held
+        # forward position and the inclined fork extends: 4 % of the road difference for
+        # the in-plane sport set's fork, 0.4 % for its shock): its design row is then the
+        # travel from its static value on the current road
+        own = np.abs(Yq).max(initial=0) + np.abs(maps["road"][i]).max(initial=0)
+        if np.any(np.abs(road_part) > 1e-9 * scale + 0.05 * own):
+            continue
         C = np.concatenate([Yq - Yqdd @ Minv @ K, Yqd - Yqdd @ Minv @ Cd])
         Dw = maps["road_vel"][i] + Yqdd @ Minv @ Ev
         Du = maps["force"][i] + Yqdd @ Minv @ Ef
@@ -294,7 +300,12 @@ def relative_model(model, params=None):
             continue
         j = model.coordinates.index(corner.wheel)
         k = model.road_inputs.index(corner.road)
-        if abs(S[j, k] - 1) > 1e-9 or np.any(np.abs(np.delete(S[j], k)) > 1e-9):
+        # The row is -e_j: the tyre deflection from its static value on the current road.
+        # For the vertical models the wheel follows its road exactly in statics (S row =
+        # unit), so this is road - z_u; a planar bike's tilted road changes the static
+        # deflection a little (0.25 % of the road difference on the in-plane sport set,
+        # through the geometric stiffness), which is not a dynamic deflection.
+        if abs(S[j, k] - 1) > 0.05 or np.any(np.abs(np.delete(S[j], k)) > 0.05):
             raise InputError(f"the {corner.wheel} wheel does not follow road {corner.road} "
                              "statically: tyre deflection is undefined")
         rows[corner.tire_deflection] = (-np.eye(2 * n)[j], np.zeros(nr), np.zeros(nf))

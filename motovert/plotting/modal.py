@@ -107,8 +107,9 @@ def _planar_geometry(model, values):
     joint = next((e for e in edges if e.kind == "floating_joint"), None)
     rest = {x: 0 for x in [*model.eom.signals.q, *model.eom.signals.road]}
 
-    def x_of(node):
-        return float(sp.sympify(model.eom.position[node][0]).xreplace(rest).subs(values))
+    def x_of(node):  # lambdify: a measured joint's variable is an implemented function
+        expr = sp.sympify(model.eom.position[node][0]).xreplace(rest)
+        return float(sp.lambdify(list(values), expr, modules="numpy")(*values.values()))
 
     origin = x_of(joint.head) if joint is not None else 0.0
     measured = {e.measure: e.coordinate for e in edges if getattr(e, "measure", None)}
