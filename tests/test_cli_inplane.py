@@ -55,9 +55,9 @@ def test_analyses_run(capsys, argv):
 
 
 def test_report(capsys, tmp_path):
-    out = tmp_path / "inplane.html"
+    out = tmp_path / "inplane"
     run(capsys, "report", *MODEL, "--out", str(out))
-    html = out.read_text(encoding="utf-8")
+    html = "".join(p.read_text(encoding="utf-8") for p in out.glob("*.html"))
     assert "front wheel rate" in html and "rear motion ratio" in html
 
 

@@ -43,7 +43,8 @@ def full_message(text):
 
 
 def test_models_and_their_names():
-    assert MODELS == ("motorcycle", "quarter_car", "half_car", "motorcycle_rider")
+    assert MODELS == ("motorcycle", "quarter_car", "half_car", "motorcycle_rider",
+                      "motorcycle_inplane")
     bike = get_model("motorcycle")
     assert bike.coordinates == ["z_s", "theta", "z_uf", "z_ur"]
     assert bike.road_inputs == ["road_front", "road_rear"]
