@@ -63,7 +63,7 @@ def test_get_model_formulates_once_per_process():
 
 def test_unknown_model_name_lists_the_valid_ones():
     msg = ("unknown model 'scooter'; valid: 'motorcycle', 'quarter_car', 'half_car', "
-           "'motorcycle_rider'")
+           "'motorcycle_rider', 'motorcycle_inplane'")
     with pytest.raises(InputError, match=full_message(msg)):
         get_model("scooter")
 
