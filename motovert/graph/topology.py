@@ -165,8 +165,8 @@ class LinearGraph:
         return self
 
     def tyre_as_force(self, tyre, input_name):
-        """The force driver that stands for ``tyre`` with its load as the input ``input_name``
-        (the nonlinear simulation's unilateral contact)."""
+        """The force driver that stands for ``tyre`` (or a hardware suspension edge) with its
+        force as the input ``input_name`` (the nonlinear simulation's unilateral contact)."""
         return ForceDriver(tyre.name, tyre.tail, tyre.head, input=input_name)
 
     #: The keys a graph mapping may hold.

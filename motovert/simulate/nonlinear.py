@@ -30,7 +30,7 @@ from scipy.integrate import solve_ivp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import ConvergenceError, InputError
-from motovert.graph import ForceDriver, LinearGraph, formulate
+from motovert.graph import formulate
 from motovert.graph.linear import lambdify_array
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
 from motovert.simulate._events import integrate_events
@@ -81,10 +81,10 @@ def _tyre_graph(model, symbols):
     """A copy of the model's graph with each tyre (and hardware suspension) in ``symbols``
     replaced by a force driver."""
     g0 = model.graph
-    graph = LinearGraph(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
+    graph = type(g0)(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
     for edge in g0.edges:
-        if edge.name in symbols:
-            graph.add(ForceDriver(edge.name, edge.tail, edge.head, input=symbols[edge.name]))
+        if edge.name in symbols:  # the graph's own kind of force driver (vertical, planar)
+            graph.add(g0.tyre_as_force(edge, symbols[edge.name]))
         else:
             graph.add(edge)
     return graph
@@ -136,7 +136,9 @@ def nonlinear_system(model, corners=()):
     for o in model.outputs.values():
         expr = sp.sympify(o.expr)
         for load, f in zip(through, F, strict=True):
-            if sp.expand(expr - load) == 0:
+            # equal loads are equal trees; expand only small ones (expanding a planar
+            # model's exact output through its closed-form joint variables explodes)
+            if expr == load or (sp.count_ops(expr) < 400 and sp.expand(expr - load) == 0):
                 expr = f
                 break
         out_exprs.append(expr)
