@@ -44,7 +44,7 @@ from motovert.graph.elements import (
     SpringDamper,
 )
 
-__all__ = ["terminal_constants", "LinearStructure"]
+__all__ = ["terminal_constants", "ParameterSymbols", "LinearStructure"]
 
 _ZERO = sp.Integer(0)
 
@@ -84,7 +84,26 @@ def _matrix(entries, shape):
     return sp.Matrix._fromrep(DomainMatrix(rows, shape, EXRAW))
 
 
-class LinearStructure:
+class ParameterSymbols:
+    """The parameter symbols of a structure, from its ``constants(sub)`` (a list of sympy
+    expressions): shared by the one-dimensional and the planar structures."""
+
+    @cached_property
+    def _free(self):
+        free = set()
+        for v in self.constants({}):
+            free |= v.free_symbols
+        return frozenset(free)
+
+    def free_symbols(self, sub):
+        """The parameter symbols of all elements (with ``sub`` applied)."""
+        free = set(self._free)
+        for old in free & set(sub):
+            free |= sp.sympify(sub[old]).free_symbols
+        return free - set(sub)
+
+
+class LinearStructure(ParameterSymbols):
     """What the linearisation needs of a formulated graph: the maps, the elements, their places.
 
     Build with :func:`~motovert.graph.formulate`; used by
@@ -153,20 +172,6 @@ class LinearStructure:
         if sub:
             out = [sp.sympify(v).xreplace(sub) for v in out]
         return [sp.sympify(v) for v in out]
-
-    @cached_property
-    def _free(self):
-        free = set()
-        for v in self.constants({}):
-            free |= v.free_symbols
-        return frozenset(free)
-
-    def free_symbols(self, sub):
-        """The parameter symbols of all elements (with ``sub`` applied)."""
-        free = set(self._free)
-        for old in free & set(sub):
-            free |= sp.sympify(sub[old]).free_symbols
-        return free - set(sub)
 
     # -- symbolic, at the reference configuration q = 0 ------------------------------------
     def symbolic(self, sub, *, static=False):

@@ -317,11 +317,7 @@ def formulate(graph, tree=None, coordinate_order=None):
         return _timed_symbols(names, road_names, force_names)
 
     structure = LinearStructure(tr, names, coordinate_of, road_names, force_names)
-    known = {s.name for s in [*signals.q, *signals.qd, *signals.qdd, *signals.inputs]}
-    clash = {sym.name for sym in structure.free_symbols({})} & known
-    if clash:
-        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input "
-                         "names")
+    _check_no_clash(structure, signals)
 
     @cache
     def build(stage):
@@ -417,6 +413,16 @@ def _equations(graph, tr, names, coordinate_of, kinematics):
                                                   body.torque(thetadd), evaluate=False)
     return {"residuals": sp.Matrix([residual_of[n] for n in names]),
             "terminal_equations": terminal}
+
+
+def _check_no_clash(structure, signals):
+    """Refuse parameter symbols named like a coordinate or an input (they would be confused
+    with the signal in every expression)."""
+    known = {s.name for s in [*signals.q, *signals.qd, *signals.qdd, *signals.inputs]}
+    clash = {sym.name for sym in structure.free_symbols({})} & known
+    if clash:
+        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input "
+                         "names")
 
 
 def _signals(names, road_names, force_names):

@@ -26,7 +26,14 @@ import numpy as np
 import sympy as sp
 
 from motovert.errors import GraphError
-from motovert.graph.formulation import EquationsOfMotion, _order, _signals, _timed_symbols
+from motovert.graph.assembly import ParameterSymbols
+from motovert.graph.formulation import (
+    EquationsOfMotion,
+    _check_no_clash,
+    _order,
+    _signals,
+    _timed_symbols,
+)
 from motovert.graph.linear import LinearModel, lambdify_array
 from motovert.graph.planar_elements import LineForce, PlanarForceDriver, PlanarMotionDriver
 from motovert.graph.planar_kinematics import joint_coordinates, planar_kinematics
@@ -47,7 +54,7 @@ def _full(upper):
     return [[upper[min(i, j)][max(i, j)] for j in range(n)] for i in range(n)]
 
 
-class PlanarStructure:
+class PlanarStructure(ParameterSymbols):
     """The measures, their derivatives in the joint variables and the linear assembly.
 
     The interface of :class:`~motovert.graph.assembly.LinearStructure` (``constants``,
@@ -132,20 +139,6 @@ class PlanarStructure:
         out += [self.back.get(g, g) for g in self.geometry]
         out += [self.restore(m.ref) for m in self.measures]
         return [sp.sympify(v).xreplace(sub) if sub else sp.sympify(v) for v in out]
-
-    @cached_property
-    def _free(self):
-        free = set()
-        for v in self.constants({}):
-            free |= v.free_symbols
-        return frozenset(free)
-
-    def free_symbols(self, sub):
-        """The parameter symbols of all elements (with ``sub`` applied)."""
-        free = set(self._free)
-        for old in free & set(sub):
-            free |= sp.sympify(sub[old]).free_symbols
-        return free - set(sub)
 
     def balanced(self, sub):
         """False: the planar static state is always found by Newton's method (from q = 0 it
@@ -537,11 +530,7 @@ def formulate_planar(graph, tree=None, coordinate_order=None):
     signals = _signals(names, road_names, force_names)
     kin = planar_kinematics(graph, tr, road_names, force_names)
     structure = PlanarStructure(kin, names, road_names, force_names, tr)
-    known = {s.name for s in [*signals.q, *signals.qd, *signals.qdd, *signals.inputs]}
-    clash = {sym.name for sym in structure.free_symbols({})} & known
-    if clash:
-        raise GraphError(f"parameter name(s) {sorted(clash)} clash with coordinate or input "
-                         "names")
+    _check_no_clash(structure, signals)
 
     @cache
     def plain():
