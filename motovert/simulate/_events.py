@@ -21,7 +21,7 @@ from scipy.integrate import ode, solve_ivp
 from scipy.optimize import brentq
 
 from motovert.errors import ConvergenceError
-from motovert.simulate._integrate import FAST_METHODS, hermite
+from motovert.simulate._integrate import FAST_METHODS, hermite, run_compiled, stalled
 
 __all__ = ["integrate_events"]
 
@@ -56,17 +56,11 @@ def _fast_stretch(rhs, t0, t1, y0, events, contact, *, method, rtol, atol, max_s
         calls[0] += 1
         return rhs(t, y)
 
-    steps = int((t1 - t0) / max_step) + 1
-    solver = ode(f).set_integrator(FAST_METHODS[method], rtol=rtol, atol=atol,
-                                   max_step=max_step, nsteps=min(2**31 - 1, 20 * steps + 1000))
-    solver.set_solout(solout)
-    solver.set_initial_value(np.asarray(y0, dtype=float), t0)
-    solver.integrate(t1)
+    solver = run_compiled(f, solout, t0, t1, y0, method=method, rtol=rtol, atol=atol,
+                          max_step=max_step)
     reached = ts[-1] if ts else t0
     if not solver.successful() or (not hit and reached < t1 - 1e-12 * max(1.0, abs(t1))):
-        raise ConvergenceError(f"the {method} integrator ({FAST_METHODS[method]}) failed at "
-                               f"t = {reached:.6g} s (code {solver.get_return_code()}); "
-                               "the step size fell too far: check the parameters and the road")
+        raise stalled(method, solver, reached)
     return ts, ys, (hit[0] if hit else None)
 
 

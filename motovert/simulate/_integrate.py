@@ -67,17 +67,11 @@ def integrate(rhs, t0, t1, y0, t_eval, *, method, rtol, atol, max_step):
         ts.append(t)
         ys.append(y.copy())
 
-    steps = int((t1 - t0) / max_step) + 1
-    solver = ode(f).set_integrator(FAST_METHODS[method], rtol=rtol, atol=atol,
-                                   max_step=max_step, nsteps=min(2**31 - 1, 20 * steps + 1000))
-    solver.set_solout(solout)
-    solver.set_initial_value(np.asarray(y0, dtype=float), t0)
-    solver.integrate(t1)
+    solver = run_compiled(f, solout, t0, t1, y0, method=method, rtol=rtol, atol=atol,
+                          max_step=max_step)
     if not solver.successful() or not ts or ts[-1] < t1 - 1e-12 * max(1.0, abs(t1)):
         reached = ts[-1] if ts else t0
-        raise ConvergenceError(f"the {method} integrator ({FAST_METHODS[method]}) failed at "
-                               f"t = {reached:.6g} s (code {solver.get_return_code()}); "
-                               "the step size fell too far: check the parameters and the road")
+        raise stalled(method, solver, reached)
     T = np.array(ts)
     Y = np.array(ys).T
     keep = np.concatenate([np.diff(T) > 0, [True]])   # the initial point may repeat
@@ -85,6 +79,29 @@ def integrate(rhs, t0, t1, y0, t_eval, *, method, rtol, atol, max_step):
     F = np.array([rhs(t, y) for t, y in zip(T, Y.T, strict=True)], dtype=float).T
     calls[0] += T.size
     return hermite(T, Y, F, t_eval), calls[0]
+
+
+def run_compiled(f, solout, t0, t1, y0, *, method, rtol, atol, max_step):
+    """Run the compiled Dormand-Prince pair of ``method`` on y' = f(t, y) from t0 towards t1.
+
+    Every accepted step is reported to ``solout(t, y)`` (which may return -1 to stop).  The
+    step budget is 20 times the steps of ``max_step`` plus 1000, so only a step size that
+    collapses exhausts it.  Returns the solver (``successful()``, ``get_return_code()``).
+    """
+    steps = int((t1 - t0) / max_step) + 1
+    solver = ode(f).set_integrator(FAST_METHODS[method], rtol=rtol, atol=atol,
+                                   max_step=max_step, nsteps=min(2**31 - 1, 20 * steps + 1000))
+    solver.set_solout(solout)
+    solver.set_initial_value(np.asarray(y0, dtype=float), t0)
+    solver.integrate(t1)
+    return solver
+
+
+def stalled(method, solver, reached):
+    """The :class:`ConvergenceError` of a compiled run that stopped at ``reached`` [s]."""
+    return ConvergenceError(f"the {method} integrator ({FAST_METHODS[method]}) failed at "
+                            f"t = {reached:.6g} s (code {solver.get_return_code()}); "
+                            "the step size fell too far: check the parameters and the road")
 
 
 def hermite(T, Y, F, t):
