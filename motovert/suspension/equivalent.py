@@ -66,6 +66,20 @@ def _psi(z):
     return _Phi(z) - z * _phi(z)
 
 
+def _sigma(sigma):
+    return check_positive(sigma, "sigma", "-", label="RMS of the curve's abscissa",
+                          error=InputError)
+
+
+def _segments(curve, sigma):
+    """Each linear piece ``F = a + slope v`` of the curve with its ends in units of sigma:
+    ``(a, slope, z_lower, z_upper)``, the outer pieces running to -inf and +inf."""
+    x, f, b = curve.x, curve.force, curve.slopes
+    edges = [-math.inf, *x[1:-1], math.inf]
+    for i, slope in enumerate(b):
+        yield f[i] - slope * x[i], slope, edges[i] / sigma, edges[i + 1] / sigma
+
+
 def gaussian_equivalent(curve, sigma):
     """``E[F(v) v] / E[v^2]`` for v zero-mean Gaussian of RMS ``sigma`` (see the module).
 
@@ -87,14 +101,9 @@ def gaussian_equivalent(curve, sigma):
     >>> round(gaussian_equivalent(c, 0.3), 6)   # half-way between 1000 and 3000
     2000.0
     """
-    sigma = check_positive(sigma, "sigma", "-", label="RMS of the curve's abscissa",
-                           error=InputError)
-    x, f, b = curve.x, curve.force, curve.slopes
-    edges = [-math.inf, *x[1:-1], math.inf]
+    sigma = _sigma(sigma)
     terms = []
-    for i, slope in enumerate(b):
-        a = f[i] - slope * x[i]
-        zl, zu = edges[i] / sigma, edges[i + 1] / sigma
+    for a, slope, zl, zu in _segments(curve, sigma):
         terms.append(a / sigma * (_phi(zl) - _phi(zu)))
         terms.append(slope * (_psi(zu) - _psi(zl)))
     return math.fsum(terms)
@@ -107,14 +116,9 @@ def gaussian_mean(curve, sigma):
     Zero for an odd curve; for an asymmetric damper the mean force that packs the
     suspension down (rebound stronger than compression: > 0).
     """
-    sigma = check_positive(sigma, "sigma", "-", label="RMS of the curve's abscissa",
-                           error=InputError)
-    x, f, b = curve.x, curve.force, curve.slopes
-    edges = [-math.inf, *x[1:-1], math.inf]
+    sigma = _sigma(sigma)
     terms = []
-    for i, slope in enumerate(b):
-        a = f[i] - slope * x[i]
-        zl, zu = edges[i] / sigma, edges[i + 1] / sigma
+    for a, slope, zl, zu in _segments(curve, sigma):
         terms.append(a * (_Phi(zu) - _Phi(zl)))
         terms.append(slope * sigma * (_phi(zl) - _phi(zu)))
     return math.fsum(terms)
