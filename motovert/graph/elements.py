@@ -105,6 +105,17 @@ def _signed(value, name, unit, what):
     return expr
 
 
+def _check_spring_damper(element, what, k_unit, c_unit, preload_unit):
+    """Check and set a spring-damper's stiffness ``k`` and damping ``c`` (either may be zero)
+    and its signed ``preload``, in the units given (linear or torsional)."""
+    object.__setattr__(element, "k", _param(element.k, "k", k_unit, f"stiffness of {what}",
+                                            strict=False))
+    object.__setattr__(element, "c", _param(element.c, "c", c_unit, f"damping of {what}",
+                                            strict=False))
+    object.__setattr__(element, "preload", _signed(element.preload, "preload", preload_unit,
+                                                   what))
+
+
 @dataclass(frozen=True)
 class Element:
     """Base of all edges: a name, a tail node and a head node."""
@@ -298,12 +309,7 @@ class SpringDamper(Element):
 
     def __post_init__(self):
         super().__post_init__()
-        what = f"{self.kind} {self.name!r}"
-        object.__setattr__(self, "k", _param(self.k, "k", "N/m", f"stiffness of {what}",
-                                             strict=False))
-        object.__setattr__(self, "c", _param(self.c, "c", "N s/m", f"damping of {what}",
-                                             strict=False))
-        object.__setattr__(self, "preload", _signed(self.preload, "preload", "N", what))
+        _check_spring_damper(self, f"{self.kind} {self.name!r}", "N/m", "N s/m", "N")
 
     preload_from_lengths = Spring.preload_from_lengths
 

@@ -55,6 +55,7 @@ from motovert.graph.elements import (
     MotionDriver,
     SpringDamper,
     Tire,
+    _check_spring_damper,
     _param,
     _signed,
 )
@@ -98,6 +99,20 @@ class _Planar:
     @property
     def kind(self):
         return self.KIND
+
+
+class _Joint(_Planar):
+    """Mixin: a joint, a tree branch placed before the others (its motions are coordinates)."""
+
+    tree_priority = 1
+    placement = "tree"
+
+    def _check_coordinate(self, default, what):
+        """Name the one coordinate ``default`` if unnamed; check it and ``measure``."""
+        if self.coordinate is None:
+            object.__setattr__(self, "coordinate", default)
+        _name_or_none(self.coordinate, "coordinate", what)
+        _name_or_none(self.measure, "measure", what)
 
 
 @dataclass(frozen=True)
@@ -151,7 +166,7 @@ class PlanarArm(_Planar, Element):
 
 
 @dataclass(frozen=True)
-class FloatingJoint(_Planar, Element):
+class FloatingJoint(_Joint, Element):
     """The head frame relative to the tail frame: reference offset ``r0`` [m] (tail axes) and
     the motions ``x``, ``z`` [m] (tail axes) and ``theta`` [rad], each a coordinate name or
     ``None`` (held at the reference: a prescribed coordinate)."""
@@ -161,8 +176,6 @@ class FloatingJoint(_Planar, Element):
     x: str = None
     z: str = None
     theta: str = None
-    tree_priority = 1
-    placement = "tree"
 
     def __post_init__(self):
         super().__post_init__()
@@ -180,7 +193,7 @@ class FloatingJoint(_Planar, Element):
 
 
 @dataclass(frozen=True)
-class RevoluteJoint(_Planar, Element):
+class RevoluteJoint(_Joint, Element):
     """A pin: the head frame sits on the tail frame's origin and turns by the coordinate.
 
     ``coordinate`` names it; by default it is the relative rotation [rad].  With ``measure``
@@ -192,20 +205,14 @@ class RevoluteJoint(_Planar, Element):
     KIND = "revolute_joint"
     coordinate: str = None
     measure: str = None
-    tree_priority = 1
-    placement = "tree"
 
     def __post_init__(self):
         super().__post_init__()
-        if self.coordinate is None:
-            object.__setattr__(self, "coordinate", f"beta_{self.name}")
-        what = f"revolute joint {self.name!r}"
-        _name_or_none(self.coordinate, "coordinate", what)
-        _name_or_none(self.measure, "measure", what)
+        self._check_coordinate(f"beta_{self.name}", f"revolute joint {self.name!r}")
 
 
 @dataclass(frozen=True)
-class PrismaticJoint(_Planar, Element):
+class PrismaticJoint(_Joint, Element):
     """A slider: the head moves along the tail-fixed ``axis`` (a direction (x, z) in the
     reference pose; normalised) by the coordinate; it does not turn relative to the tail.
 
@@ -218,8 +225,6 @@ class PrismaticJoint(_Planar, Element):
     axis: tuple = (0.0, 1.0)
     coordinate: str = None
     measure: str = None
-    tree_priority = 1
-    placement = "tree"
 
     def __post_init__(self):
         super().__post_init__()
@@ -229,10 +234,7 @@ class PrismaticJoint(_Planar, Element):
         if norm.is_number and float(norm) == 0:
             raise GraphError(f"{what}: the axis must be a non-zero direction, got {self.axis!r}")
         object.__setattr__(self, "axis", (axis[0] / norm, axis[1] / norm))
-        if self.coordinate is None:
-            object.__setattr__(self, "coordinate", f"s_{self.name}")
-        _name_or_none(self.coordinate, "coordinate", what)
-        _name_or_none(self.measure, "measure", what)
+        self._check_coordinate(f"s_{self.name}", what)
 
     def parameters(self):
         return {"axis_x": self.axis[0], "axis_z": self.axis[1]}
@@ -305,12 +307,8 @@ class RotationalSpringDamper(_Planar, Element):
 
     def __post_init__(self):
         super().__post_init__()
-        what = f"rotational spring-damper {self.name!r}"
-        object.__setattr__(self, "k", _param(self.k, "k", "N m/rad", f"stiffness of {what}",
-                                             strict=False))
-        object.__setattr__(self, "c", _param(self.c, "c", "N m s/rad", f"damping of {what}",
-                                             strict=False))
-        object.__setattr__(self, "preload", _signed(self.preload, "preload", "N m", what))
+        _check_spring_damper(self, f"rotational spring-damper {self.name!r}", "N m/rad",
+                             "N m s/rad", "N m")
 
     def parameters(self):
         return {"k_theta": self.k, "c_theta": self.c, "preload_theta": self.preload}
