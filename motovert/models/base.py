@@ -37,6 +37,22 @@ class Output:
                                                        error=InputError))
 
 
+def output_table(model, rows):
+    """The :class:`Output` of each row ``(name, source, key, unit, description)`` of a table.
+
+    ``source`` says where the expression stands in the model's equations: ``"signal"`` a
+    coordinate or its acceleration (``key`` e.g. ``"z_s"`` or ``"z_s_ddot"``), ``"height"``
+    a node's vertical displacement, ``"across"`` and ``"through"`` an element's deflection
+    and force.
+    """
+    eom = model.eom
+    signals = {x.name: x for x in [*eom.signals.q, *eom.signals.qdd]}
+    where = {"signal": signals, "height": eom.height, "across": eom.across,
+             "through": eom.through}
+    return [Output(name, where[source][key], unit, description)
+            for name, source, key, unit, description in rows]
+
+
 def _exists(path):
     """Whether ``path`` names an existing file; False for names the OS refuses (too long)."""
     try:

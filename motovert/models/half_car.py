@@ -14,10 +14,12 @@
 masses are neglected.  Preloaded so that q = [z_s, theta] = 0 is the equilibrium.
 """
 
+from functools import partial
+
 import sympy as sp
 
 from motovert.graph import Body, ForceDriver, LinearGraph, MotionDriver, RigidArm, SpringDamper
-from motovert.models.base import Output, VehicleModel
+from motovert.models.base import VehicleModel, output_table
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "half_car_graph", "build"]
@@ -62,26 +64,24 @@ def half_car_graph():
     return graph
 
 
-def _outputs(model):
-    s = {x.name: x for x in [*model.eom.signals.q, *model.eom.signals.qdd]}
-    eom = model.eom
-    return [
-        Output("z_s", s["z_s"], "m", "body vertical displacement at the centre of mass"),
-        Output("theta", s["theta"], "rad", "body pitch angle, positive nose-up"),
-        Output("z_front", eom.height["D"], "m", "body displacement above the front axle"),
-        Output("z_rear", eom.height["A"], "m", "body displacement above the rear axle"),
-        Output("acc_s", s["z_s_ddot"], "m/s^2", "body vertical acceleration"),
-        Output("acc_theta", s["theta_ddot"], "rad/s^2", "body pitch acceleration"),
-        Output("travel_front", eom.across["K_f"], "m", "front deflection (extension positive)"),
-        Output("travel_rear", eom.across["K_r"], "m", "rear deflection (extension positive)"),
-        Output("susp_force_front", eom.through["K_f"], "N", "dynamic front force (compression +)"),
-        Output("susp_force_rear", eom.through["K_r"], "N", "dynamic rear force (compression +)"),
-    ]
+#: (name, where in the equations, key, unit, meaning) of each output.
+_OUTPUTS = (
+    ("z_s", "signal", "z_s", "m", "body vertical displacement at the centre of mass"),
+    ("theta", "signal", "theta", "rad", "body pitch angle, positive nose-up"),
+    ("z_front", "height", "D", "m", "body displacement above the front axle"),
+    ("z_rear", "height", "A", "m", "body displacement above the rear axle"),
+    ("acc_s", "signal", "z_s_ddot", "m/s^2", "body vertical acceleration"),
+    ("acc_theta", "signal", "theta_ddot", "rad/s^2", "body pitch acceleration"),
+    ("travel_front", "across", "K_f", "m", "front deflection (extension positive)"),
+    ("travel_rear", "across", "K_r", "m", "rear deflection (extension positive)"),
+    ("susp_force_front", "through", "K_f", "N", "dynamic front force (compression +)"),
+    ("susp_force_rear", "through", "K_r", "N", "dynamic rear force (compression +)"),
+)
 
 
 def build():
     """Build the bounce-pitch half-car model."""
     return VehicleModel("half_car", half_car_graph(), list(PRELOADS), SCHEMA, SETS, "sport",
-                        ["z_s", "theta"], _outputs, wheelbase=sp.Symbol("a") + sp.Symbol("b"),
-                        sketch=__doc__,
+                        ["z_s", "theta"], partial(output_table, rows=_OUTPUTS),
+                        wheelbase=sp.Symbol("a") + sp.Symbol("b"), sketch=__doc__,
         layout={"E": (0, 2), "D": (2, 2), "A": (-2, 2), "Pf": (2, 0), "Pr": (-2, 0), "Q": (0, -1)})

@@ -43,7 +43,7 @@ from motovert.graph import (
     SpringDamper,
     Tire,
 )
-from motovert.models.base import Output, VehicleModel
+from motovert.models.base import VehicleModel, output_table
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "PRELOADS", "motorcycle_graph", "motorcycle_outputs", "build"]
@@ -124,32 +124,34 @@ def motorcycle_graph(name="motorcycle"):
     return graph
 
 
+#: The motorcycle's outputs: (name, where in the equations, key, unit, meaning).
+OUTPUTS = (
+    ("z_s", "signal", "z_s", "m", "body vertical displacement at the centre of mass"),
+    ("theta", "signal", "theta", "rad", "body pitch angle, positive nose-up"),
+    ("z_uf", "signal", "z_uf", "m", "front unsprung mass displacement"),
+    ("z_ur", "signal", "z_ur", "m", "rear unsprung mass displacement"),
+    ("z_front", "height", "D", "m", "body displacement above the front axle"),
+    ("z_rear", "height", "A", "m", "body displacement above the rear axle"),
+    ("acc_s", "signal", "z_s_ddot", "m/s^2", "body vertical acceleration at the centre of mass"),
+    ("acc_theta", "signal", "theta_ddot", "rad/s^2", "body pitch acceleration"),
+    ("travel_front", "across", "K4", "m",
+     "front suspension deflection z_s + a theta - z_uf (extension positive)"),
+    ("travel_rear", "across", "K3", "m",
+     "rear suspension deflection z_s - b theta - z_ur (extension positive)"),
+    ("susp_force_front", "through", "K4", "N",
+     "dynamic front suspension force, positive in compression (pushing apart)"),
+    ("susp_force_rear", "through", "K3", "N",
+     "dynamic rear suspension force, positive in compression (pushing apart)"),
+    ("tire_force_front", "through", "K1", "N",
+     "dynamic front tyre load, positive adding to the static load"),
+    ("tire_force_rear", "through", "K2", "N",
+     "dynamic rear tyre load, positive adding to the static load"),
+)
+
+
 def motorcycle_outputs(model):
     """The motorcycle's named outputs of a model built on :func:`motorcycle_graph`."""
-    s = {x.name: x for x in [*model.eom.signals.q, *model.eom.signals.qdd]}
-    eom = model.eom
-    return [
-        Output("z_s", s["z_s"], "m", "body vertical displacement at the centre of mass"),
-        Output("theta", s["theta"], "rad", "body pitch angle, positive nose-up"),
-        Output("z_uf", s["z_uf"], "m", "front unsprung mass displacement"),
-        Output("z_ur", s["z_ur"], "m", "rear unsprung mass displacement"),
-        Output("z_front", eom.height["D"], "m", "body displacement above the front axle"),
-        Output("z_rear", eom.height["A"], "m", "body displacement above the rear axle"),
-        Output("acc_s", s["z_s_ddot"], "m/s^2", "body vertical acceleration at the centre of mass"),
-        Output("acc_theta", s["theta_ddot"], "rad/s^2", "body pitch acceleration"),
-        Output("travel_front", eom.across["K4"], "m",
-               "front suspension deflection z_s + a theta - z_uf (extension positive)"),
-        Output("travel_rear", eom.across["K3"], "m",
-               "rear suspension deflection z_s - b theta - z_ur (extension positive)"),
-        Output("susp_force_front", eom.through["K4"], "N",
-               "dynamic front suspension force, positive in compression (pushing apart)"),
-        Output("susp_force_rear", eom.through["K3"], "N",
-               "dynamic rear suspension force, positive in compression (pushing apart)"),
-        Output("tire_force_front", eom.through["K1"], "N",
-               "dynamic front tyre load, positive adding to the static load"),
-        Output("tire_force_rear", eom.through["K2"], "N",
-               "dynamic rear tyre load, positive adding to the static load"),
-    ]
+    return output_table(model, OUTPUTS)
 
 
 def build():

@@ -28,7 +28,7 @@ import sympy as sp
 
 from motovert.graph import ForceDriver, Mass, RigidArm, SpringDamper
 from motovert.models import motorcycle
-from motovert.models.base import Output, VehicleModel
+from motovert.models.base import Output, VehicleModel, output_table
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "motorcycle_rider_graph", "build", "rider_off_the_frame"]
@@ -143,17 +143,18 @@ def _acceleration(height, signals):
 
 def _outputs(model):
     eom = model.eom
-    s = {x.name: x for x in [*eom.signals.q, *eom.signals.qdd]}
     return [
         *motorcycle.motorcycle_outputs(model),
-        Output("z_r", s["z_r"], "m", "rider vertical displacement"),
-        Output("acc_r", s["z_r_ddot"], "m/s^2", "rider vertical acceleration"),
+        *output_table(model, [
+            ("z_r", "signal", "z_r", "m", "rider vertical displacement"),
+            ("acc_r", "signal", "z_r_ddot", "m/s^2", "rider vertical acceleration")]),
         Output("acc_seat", _acceleration(eom.height["S"], eom.signals), "m/s^2",
                "frame vertical acceleration at the seat point, l_r behind the CG"),
-        Output("travel_seat", eom.across["K5"], "m",
-               "seat deflection z_r - (z_s - l_r theta) (extension positive)"),
-        Output("seat_force", eom.through["K5"], "N",
-               "dynamic seat load, positive in compression (pushing rider and frame apart)"),
+        *output_table(model, [
+            ("travel_seat", "across", "K5", "m",
+             "seat deflection z_r - (z_s - l_r theta) (extension positive)"),
+            ("seat_force", "through", "K5", "N",
+             "dynamic seat load, positive in compression (pushing rider and frame apart)")]),
     ]
 
 

@@ -16,10 +16,12 @@ The suspension and tyre are preloaded by the static loads, so q = [z_s, z_u] = 0
 the static equilibrium.
 """
 
+from functools import partial
+
 import sympy as sp
 
 from motovert.graph import ForceDriver, LinearGraph, Mass, MotionDriver, SpringDamper, Tire
-from motovert.models.base import Output, VehicleModel
+from motovert.models.base import VehicleModel, output_table
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "quarter_car_graph", "build"]
@@ -65,22 +67,20 @@ def quarter_car_graph():
     return graph
 
 
-def _outputs(model):
-    s = {x.name: x for x in [*model.eom.signals.q, *model.eom.signals.qdd]}
-    eom = model.eom
-    return [
-        Output("z_s", s["z_s"], "m", "sprung mass displacement"),
-        Output("z_u", s["z_u"], "m", "unsprung mass displacement"),
-        Output("acc_s", s["z_s_ddot"], "m/s^2", "sprung mass acceleration"),
-        Output("travel", eom.across["K_s"], "m", "suspension deflection z_s - z_u"),
-        Output("susp_force", eom.through["K_s"], "N",
-               "dynamic suspension force, positive in compression"),
-        Output("tire_force", eom.through["K_t"], "N", "dynamic tyre load"),
-    ]
+#: (name, where in the equations, key, unit, meaning) of each output.
+_OUTPUTS = (
+    ("z_s", "signal", "z_s", "m", "sprung mass displacement"),
+    ("z_u", "signal", "z_u", "m", "unsprung mass displacement"),
+    ("acc_s", "signal", "z_s_ddot", "m/s^2", "sprung mass acceleration"),
+    ("travel", "across", "K_s", "m", "suspension deflection z_s - z_u"),
+    ("susp_force", "through", "K_s", "N", "dynamic suspension force, positive in compression"),
+    ("tire_force", "through", "K_t", "N", "dynamic tyre load"),
+)
 
 
 def build():
     """Build the quarter-car model."""
     return VehicleModel("quarter_car", quarter_car_graph(), list(PRELOADS), SCHEMA, SETS,
-                        "sport", ["z_s", "z_u"], _outputs, sketch=__doc__,
+                        "sport", ["z_s", "z_u"], partial(output_table, rows=_OUTPUTS),
+                        sketch=__doc__,
         layout={"S": (0, 3), "U": (0, 1.5), "P": (0, 0), "Q": (-1.5, 0.5)})
