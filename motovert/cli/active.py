@@ -10,6 +10,7 @@ from motovert.cli.common import (
     add_out,
     check_output,
     check_params,
+    emit_with_figure,
     linearise,
     number,
     refuse_inapplicable,
@@ -54,7 +55,7 @@ def register(sub):
 
 
 def run(args):
-    from motovert.cli import emit, say
+    from motovert.cli import say
     from motovert.errors import InputError, UnstableSystemError
 
     # options first, before any model is built
@@ -83,13 +84,12 @@ def run(args):
     payload = {**result.to_dict(), **with_linearisation(info)}
     payload.pop("transmissibility", None)  # large arrays: the Python API has them
     text = "\n".join(x for x in (line, result.table()) if x)
-    if args.out:
-        import matplotlib
+    emit_with_figure(args, payload, text, lambda: _plot(result))
 
-        from motovert.cli.common import save_figure
 
-        matplotlib.use("Agg")
-        save_figure(result.plot(), args.out)
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+def _plot(result):
+    """The comparison Figure, drawn on the non-interactive backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    return result.plot()

@@ -11,10 +11,10 @@ from motovert.cli.common import (
     check_output,
     check_params,
     decades,
+    emit_with_figure,
     frequency_band,
     linearise,
     number,
-    save_figure,
     with_linearisation,
 )
 
@@ -71,7 +71,6 @@ def _channels(model, inputs, outputs):
 def run(args):
     import numpy as np
 
-    from motovert.cli import emit
     from motovert.errors import InputError
 
     # options first, before any model is built
@@ -106,9 +105,4 @@ def run(args):
                                     outputs=outputs, speed=args.speed)
     payload = {**result.to_dict(), **with_linearisation(info)}
     text = "\n".join(x for x in (line, result.table()) if x)
-    if args.out:
-        fig = result.plot(db=args.db)
-        save_figure(fig, args.out, "--out")
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+    emit_with_figure(args, payload, text, lambda: result.plot(db=args.db))

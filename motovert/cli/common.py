@@ -22,7 +22,7 @@ __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
            "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name",
-           "add_linearise", "linearise", "with_linearisation"]
+           "add_linearise", "linearise", "with_linearisation", "emit_with_figure"]
 
 #: The built-in models (:data:`motovert.models.MODELS`), from the light module that spells
 #: them once, so the parser needs no model import.
@@ -330,6 +330,21 @@ def save_figure(fig, path, option="--out"):
     finally:
         tmp.unlink(missing_ok=True)
     return path
+
+
+def emit_with_figure(args, payload, text, plot):
+    """Emit ``payload`` and ``text`` (:func:`motovert.cli.emit`); with ``--out``, first save
+    the Figure ``plot()`` there and name the file in both (``figure`` key, ``wrote`` line).
+
+    ``plot`` is called only when a figure is asked for (drawing costs time).
+    """
+    from motovert.cli import emit
+
+    if args.out:
+        save_figure(plot(), args.out, "--out")
+        payload["figure"] = args.out
+        text += f"\nwrote {args.out}"
+    emit(args, payload, text)
 
 
 def add_linearise(parser, *, road=False, speed=False):

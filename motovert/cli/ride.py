@@ -14,11 +14,11 @@ from motovert.cli.common import (
     check_output,
     check_params,
     decades,
+    emit_with_figure,
     frequency_band,
     linearise,
     number,
     refuse_inapplicable,
-    save_figure,
     with_linearisation,
 )
 
@@ -82,7 +82,6 @@ def register(sub):
 
 def run(args):
     from motovert._validate import check_choice, check_positive
-    from motovert.cli import emit
     from motovert.errors import InputError
     from motovert.road import road_class
 
@@ -123,9 +122,4 @@ def run(args):
         comfort_output=args.comfort_output, exposure_s=args.exposure)
     payload = {**result.to_dict(), **with_linearisation(info)}
     text = "\n".join(x for x in (line, result.table()) if x)
-    if args.out:
-        fig = result.plot()
-        save_figure(fig, args.out, "--out")
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+    emit_with_figure(args, payload, text, result.plot)

@@ -7,8 +7,8 @@ from motovert.cli.common import (
     add_out,
     check_output,
     check_params,
+    emit_with_figure,
     number,
-    save_figure,
 )
 
 __all__ = ["register", "add_road_options"]
@@ -40,7 +40,6 @@ def register(sub):
 
 
 def run(args):
-    from motovert.cli import emit
     from motovert.road import road_class
 
     cls = road_class(args.road_class).name  # options first, before any model is built
@@ -52,8 +51,4 @@ def run(args):
 
     result = sensitivity(get_model(args.model), args.params, road_class=cls, speed=args.speed)
     payload, text = result.to_dict(), result.table()
-    if args.out:
-        save_figure(result.plot(), args.out, "--out")
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+    emit_with_figure(args, payload, text, result.plot)

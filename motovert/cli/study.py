@@ -9,6 +9,7 @@ from motovert.cli.common import (
     check_budget,
     check_output,
     check_params,
+    emit_with_figure,
     number,
 )
 
@@ -77,7 +78,6 @@ def run(args):
     import sys
 
     from motovert._validate import check_choice
-    from motovert.cli import emit
     from motovert.road import road_class
     from motovert.study.distributions import parse_vary
     from motovert.study.sampling import METHODS
@@ -108,13 +108,7 @@ def run(args):
                            progress=not args.json and sys.stderr.isatty())
     payload = result.to_dict()
     text = result.table()
-    if args.out:
-        from motovert.cli.common import save_figure
-
-        save_figure(result.plot(), args.out, "--out")
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+    emit_with_figure(args, payload, text, result.plot)
 
 
 class _client:

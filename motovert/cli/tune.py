@@ -6,8 +6,8 @@ from motovert.cli.common import (
     add_out,
     check_output,
     check_params,
+    emit_with_figure,
     number,
-    save_figure,
 )
 from motovert.cli.sensitivity import add_road_options
 
@@ -45,7 +45,6 @@ def register(sub):
 def run(args):
     from motovert._validate import name_list
     from motovert.analysis.tuning import parse_bounds
-    from motovert.cli import emit
     from motovert.road import road_class
 
     cls = road_class(args.road_class).name  # options first, before any model is built
@@ -62,8 +61,4 @@ def run(args):
                   vary=vary, bounds=bounds, stroke_front=args.stroke_front,
                   stroke_rear=args.stroke_rear)
     payload, text = result.to_dict(), result.table()
-    if args.out:
-        save_figure(result.plot(), args.out, "--out")
-        payload["figure"] = args.out
-        text += f"\nwrote {args.out}"
-    emit(args, payload, text)
+    emit_with_figure(args, payload, text, result.plot)
