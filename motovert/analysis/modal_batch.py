@@ -199,10 +199,19 @@ def _undamped(M, K):
     return w2, phi
 
 
+def _inverse(M):
+    """``M^-1`` per set; a diagonal M (every built-in model) by its reciprocal diagonal."""
+    n = M.shape[-1]
+    diagonal = np.all((M == 0) | np.eye(n, dtype=bool), axis=(-2, -1))
+    if not diagonal.all():
+        return np.linalg.inv(M)
+    return np.eye(n) / np.einsum("...ii->...i", M)[..., None, :]
+
+
 def _state_eigenvalues(M, C, K):
     """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
     m, n = M.shape[0], M.shape[-1]
-    Minv = np.linalg.inv(M)
+    Minv = _inverse(M)
     A = np.zeros((m, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
     A[:, n:, :n] = -Minv @ K
@@ -286,7 +295,10 @@ def _projection(roots, Cm, Km):
     m, r = roots.shape
     n = Cm.shape[-1]
     lam = (roots * (1 + _SHIFT))[..., None, None]
-    Q = lam**2 * np.eye(n) + lam * Cm[:, None] + Km[:, None]  # (m, r, n, n)
+    Q = lam * Cm[:, None]  # (m, r, n, n): one temporary, the rest in place
+    Q += Km[:, None]
+    diagonal = np.einsum("...ii->...i", Q)  # a writable view of the diagonals
+    diagonal += lam[..., 0] ** 2
     x = np.linalg.solve(Q, np.ones((m, r, n, 1), complex))[..., 0]
     power = np.abs(x) ** 2
     return power / power.sum(axis=-1, keepdims=True)
