@@ -33,3 +33,9 @@ def test_numeric_many_benchmark_runs_on_ten_sets():
     bench = _load("first_calls")
     row = bench.numeric_many(repeat=1, n_sets=10)
     assert row["n_sets"] == 10 and np.isfinite(row["theirs"])
+
+
+def test_study_benchmark_runs_on_tiny_sizes():
+    bench = _load("study")
+    t_batch, t_eig, t_one = bench.modal_row(200, loop_n=2)
+    assert t_batch > 0 and t_eig > 0 and t_one > 0

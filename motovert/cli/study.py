@@ -100,9 +100,10 @@ def run(args):
     from motovert.models import get_model
     from motovert.study import run_study
 
-    model = get_model(args.model)
+    get_model(args.model)  # a bad graph file is refused before a cluster starts
     with _client(args) as client:
-        result = run_study(model, args.params, vary=vary, samples=n, metrics=groups,
+        # by name (or path): a Dask worker loads the model itself
+        result = run_study(args.model, args.params, vary=vary, samples=n, metrics=groups,
                            method=args.method, seed=args.seed, road_class=cls,
                            speed=args.speed, chunk_size=args.chunk_size, client=client,
                            progress=not args.json and sys.stderr.isatty())
