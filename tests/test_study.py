@@ -207,3 +207,18 @@ def test_cli_study_text_and_figure(capsys, tmp_path):
                            "lhs", "--out", str(path))
     assert status == 0, err
     assert "32 samples (lhs, seed 1), 0 failed" in out and path.stat().st_size > 0
+
+
+def test_docstring_examples():
+    import doctest
+
+    import motovert.analysis.modal_batch
+    import motovert.analysis.ride_batch
+    import motovert.plotting.study
+    import motovert.study
+    import motovert.study.run
+
+    for module in (motovert.analysis.modal_batch, motovert.analysis.ride_batch,
+                   motovert.plotting.study, motovert.study, motovert.study.run):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.failed == 0 and result.attempted > 0, module.__name__
