@@ -42,9 +42,15 @@ def _samples(model, n, seed=0, keys=("k_sf", "k_sr", "c_sf", "c_sr", "m_s", "I_y
     return {k: base[k] * np.exp(0.1 * rng.standard_normal(n)) for k in keys}
 
 
+#: CPU seconds of every _timed call, in order (the machine is shared: wall time varies with
+#: the other jobs' load, CPU time is the cost of the code; both are printed).
+CPU = []
+
+
 def _timed(fn):
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     out = fn()
+    CPU.append(time.process_time() - c)
     return time.perf_counter() - t, out
 
 
@@ -66,9 +72,13 @@ def modal_row(n, loop_n=200):
     t_eig, _ = _timed(lambda: np.linalg.eigvals(A))
     t_batch, _ = _timed(lambda: modal_batch(model, samples=samples))
     t_eig2, _ = _timed(lambda: np.linalg.eigvals(A))  # interleaved: the load changes
+    cpu_eig, cpu_batch, cpu_eig2 = CPU[-3:]
     base = model.params().to_dict()
     sets = [{**base, **{k: float(v[i]) for k, v in samples.items()}} for i in range(loop_n)]
     t_loop, _ = _timed(lambda: [modal_analysis(model, s) for s in sets])
+    print(f"  CPU: modal_batch {cpu_batch:.2f} s, eigvals {min(cpu_eig, cpu_eig2):.2f} s, ratio "
+          f"{cpu_batch / min(cpu_eig, cpu_eig2):.2f}x; modal_analysis "
+          f"{CPU[-1] / loop_n * 1e3:.2f} ms/set")
     return t_batch, min(t_eig, t_eig2), t_loop / loop_n
 
 
@@ -86,6 +96,9 @@ def ride_row(n, loop_n):
     base = model.params().to_dict()
     sets = [{**base, **{k: float(v[i]) for k, v in samples.items()}} for i in range(loop_n)]
     t_loop, _ = _timed(lambda: [ride_response(model, s) for s in sets])
+    cpu_batch, cpu_loop = CPU[-2] / n, CPU[-1] / loop_n
+    print(f"  CPU: ride_batch {cpu_batch * 1e3:.2f} ms/set, ride_response {cpu_loop * 1e3:.2f} "
+          f"ms/set, speed-up {cpu_loop / cpu_batch:.1f}x")
     return t_batch, t_loop / loop_n
 
 
