@@ -222,3 +222,16 @@ def test_docstring_examples():
                    motovert.plotting.study, motovert.study, motovert.study.run):
         result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
         assert result.failed == 0 and result.attempted > 0, module.__name__
+
+
+def test_a_model_object_that_cannot_travel_is_refused_before_dask_is_used():
+    from pathlib import Path
+
+    from motovert.models import load_model
+
+    model = load_model(Path(__file__).parent / "data" / "bounce_pitch.toml")
+    with pytest.raises(InputError, match=r"model 'bounce_pitch_trailer' is an object that "
+                                         r"cannot be sent to Dask workers"):
+        run_study(model, vary={"m_s": "normal:230:10"}, samples=4, client=object())
+    # locally the object itself is used
+    assert run_study(model, vary={"m_s": "normal:230:10"}, samples=4, seed=1).failed == 0

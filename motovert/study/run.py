@@ -43,8 +43,9 @@ def run_study(model, params=None, *, vary, samples, metrics=("modes",), method="
     Parameters
     ----------
     model : VehicleModel or str
-        A built-in model's name or a graph file (what Dask workers can load by name), or a
-        model object (sent to the workers pickled).
+        A built-in model's name or a graph file (what Dask workers load by themselves), or a
+        model object (a built-in one goes to the workers by its name; on Dask, any other
+        needs its graph file path instead).
     params : optional
         The base parameter set: the values of the keys not varied.
     vary : mapping of str -> distribution or str
@@ -91,6 +92,10 @@ def run_study(model, params=None, *, vary, samples, metrics=("modes",), method="
 
     job = _check(as_model(model), model, params, vary, samples, metrics, method, seed,
                  road_class, speed, outputs)
+    if client is not None and not isinstance(job["model"], str):
+        raise InputError(f"model {job['model_name']!r} is an object that cannot be sent to Dask "
+                         "workers (its compiled functions do not pickle): give a built-in "
+                         "model's name or the model's graph file path")
     size = check_count(chunk_size if chunk_size is not None else min(
         _CHUNK[g] for g in job["metrics"]), "chunk_size", 1)
     n = job["samples"]
@@ -135,7 +140,7 @@ def _check(model, given, params, vary, samples, metrics, method, seed, road_clas
         # the road inputs and outputs are checked once, on the base set
         Plant(model, pset).require_roads()
         model.check_outputs(outputs)
-    # a worker loads a built-in model (or a graph file) by name; other models go pickled
+    # a worker loads a built-in model (or a graph file) by name; other objects stay here
     ref = given if isinstance(given, str) else (model.name if model.name in MODELS
                                                 and model is _builtin(model.name) else model)
     return {"model": ref, "model_name": model.name, "params": pset.to_dict(),
