@@ -245,7 +245,11 @@ def _residue_response(model, numeric, Y, lam, V, f, inputs, rows):
     R = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, nf)
     m, n_out, n_in = residues.shape[:3]
     H = _complex_matmul(residues.reshape(m, n_out * n_in, 2 * n), R)
-    return H.reshape(m, n_out, n_in, f.size) + P0[..., None] + P1[..., None] * s
+    H = H.reshape(m, n_out, n_in, f.size)
+    H += P0[..., None]  # in place: these stacks are tens of MB
+    if np.any(P1):
+        H += P1[..., None] * s
+    return H
 
 
 def _complex_matmul(a, b):
@@ -256,8 +260,16 @@ def _complex_matmul(a, b):
                           np.concatenate([a.imag, a.real], axis=-1)], axis=-2)
     b = np.concatenate([b.real, b.imag], axis=-2)
     # one BLAS call per set: numpy's stacked matmul does not call BLAS for stacks
-    out = np.stack([x @ y for x, y in zip(big, b, strict=True)])
-    return out[..., :k, :] + 1j * out[..., k:, :]
+    H = np.empty(a.shape[:-1] + b.shape[-1:], complex)
+    for x, y, h in zip(big, b, H, strict=True):
+        out = x @ y
+        h.real, h.imag = out[:k], out[k:]
+    return H
+
+
+def _power(h):
+    """``|h|^2`` without the square root of ``np.abs``."""
+    return h.real**2 + h.imag**2
 
 
 def _wheelbase(model, numeric):
@@ -301,7 +313,7 @@ def _variances(ride, setup, stack, f, V, columns):
     H = _stack_response(model, numeric, Y, setup, f,
                         [front] if rear is None else [front, rear], rows)
     m = H.shape[0]
-    A = np.abs(H[:, :, 0]) ** 2 + (0.0 if rear is None else np.abs(H[:, :, 1]) ** 2)
+    A = _power(H[:, :, 0]) + (0.0 if rear is None else _power(H[:, :, 1]))
     X = None if rear is None else H[:, :, 0] * np.conj(H[:, :, 1])
     for output, weighting in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We")):
         if output is None:
