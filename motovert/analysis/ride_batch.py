@@ -156,10 +156,11 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
                  for k, v in Y.items()}
             wheelbase = _wheelbase(model, numeric)
             for rows, f in _grids(ride, lam, ok, base_grid, band_hz, ppd):
+                weights = _weights(setup, f)
                 for i in range(0, rows.size, _STACK):
                     part = rows[i:i + _STACK]
-                    out = _variances(ride, setup, (model, numeric, Y, wheelbase, part), f, V,
-                                     columns)
+                    out = _variances(ride, setup, (model, numeric, Y, wheelbase, part, weights),
+                                     f, V, columns)
                     for c in columns:
                         rms[c][start + part] = np.sqrt(out[c][..., None] * gds)
     weighted = {c: rms.pop(c, None) for c in ("weighted_acc_wk", "weighted_acc_we")}
@@ -304,24 +305,35 @@ def _stack_response(model, numeric, Y, setup, f, inputs, rows):
     return H
 
 
-def _variances(ride, setup, stack, f, V, columns):
-    """Variance per unit Gd(n0) (m, n_v) of every column for a stack of sets on grid f."""
+def _weights(setup, f):
+    """``[(output row, |W(f)|^2)]`` of the ISO 2631-1 weighted columns (Wk, then We)."""
     from motovert.comfort import weighting_magnitude
 
-    model, numeric, Y, wheelbase, rows = stack
+    return [(setup.outputs.index(o), weighting_magnitude(w, f) ** 2)
+            for o, w in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We"))
+            if o is not None]
+
+
+def _variances(ride, setup, stack, f, V, columns):
+    """Variance per unit Gd(n0) (m, n_v) of every column for a stack of sets on grid f."""
+    model, numeric, Y, wheelbase, rows, weights = stack
     front, rear, single = setup.plant.roads
     H = _stack_response(model, numeric, Y, setup, f,
                         [front] if rear is None else [front, rear], rows)
-    m = H.shape[0]
-    A = _power(H[:, :, 0]) + (0.0 if rear is None else _power(H[:, :, 1]))
-    X = None if rear is None else H[:, :, 0] * np.conj(H[:, :, 1])
-    for output, weighting in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We")):
-        if output is None:
-            continue
-        k = setup.outputs.index(output)
-        w2 = weighting_magnitude(weighting, f) ** 2
-        A = np.concatenate([A, w2 * A[:, k:k + 1]], axis=1)
-        X = None if X is None else np.concatenate([X, w2 * X[:, k:k + 1]], axis=1)
+    m, n_out = H.shape[:2]
+    # the spectra's rows filled in place: outputs, then the weighted accelerations
+    A = np.empty((m, len(columns), f.size))
+    A[:, :n_out] = _power(H[:, :, 0])
+    if rear is not None:
+        A[:, :n_out] += _power(H[:, :, 1])
+        X = np.empty((m, len(columns), f.size), complex)
+        np.multiply(H[:, :, 0], np.conj(H[:, :, 1]), out=X[:, :n_out])
+    else:
+        X = None
+    for j, (k, w2) in enumerate(weights):
+        A[:, n_out + j] = w2 * A[:, k]
+        if X is not None:
+            X[:, n_out + j] = w2 * X[:, k]
     g = setup.n0**setup.waviness * f ** (-setup.waviness)
     if single.endswith("_vel"):
         g = g * (2 * np.pi * f) ** 2
@@ -331,8 +343,9 @@ def _variances(ride, setup, stack, f, V, columns):
     # sets with one delay share one call: their columns are stacked
     for tau in np.unique(taus, axis=1).T:
         same = np.flatnonzero(np.all(taus == tau[:, None], axis=0))
-        spectra = ride._Spectra(f, A[same].reshape(-1, f.size),
-                                None if X is None else X[same].reshape(-1, f.size), g, columns)
+        a, x = (A, X) if same.size == m else (A[same], None if X is None else X[same])
+        spectra = ride._Spectra(f, a.reshape(-1, f.size),
+                                None if x is None else x.reshape(-1, f.size), g, columns)
         total, _, _ = ride._integrate(spectra, V, tau, setup.waviness)
         out[same] = np.moveaxis(total.reshape(V.size, same.size, len(columns)), 1, 0)
     return {c: out[..., k] for k, c in enumerate(columns)}
