@@ -207,3 +207,31 @@ def test_cli_study_text_and_figure(capsys, tmp_path):
                            "lhs", "--out", str(path))
     assert status == 0, err
     assert "32 samples (lhs, seed 1), 0 failed" in out and path.stat().st_size > 0
+
+
+def test_docstring_examples():
+    import doctest
+
+    import motovert.analysis.modal_batch
+    import motovert.analysis.ride_batch
+    import motovert.plotting.study
+    import motovert.study
+    import motovert.study.run
+
+    for module in (motovert.analysis.modal_batch, motovert.analysis.ride_batch,
+                   motovert.plotting.study, motovert.study, motovert.study.run):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.failed == 0 and result.attempted > 0, module.__name__
+
+
+def test_a_model_object_that_cannot_travel_is_refused_before_dask_is_used():
+    from pathlib import Path
+
+    from motovert.models import load_model
+
+    model = load_model(Path(__file__).parent / "data" / "bounce_pitch.toml")
+    with pytest.raises(InputError, match=r"model 'bounce_pitch_trailer' is an object that "
+                                         r"cannot be sent to Dask workers"):
+        run_study(model, vary={"m_s": "normal:230:10"}, samples=4, client=object())
+    # locally the object itself is used
+    assert run_study(model, vary={"m_s": "normal:230:10"}, samples=4, seed=1).failed == 0
