@@ -133,7 +133,7 @@ def _normalise(vector):
     return vector / vector[k]
 
 
-def _generalised_eigh(K, M):
+def generalised_eigh(K, M):
     """``K phi = w2 M phi`` for symmetric K and positive definite M, M-orthonormal phi.
 
     The Cholesky reduction of LAPACK's ``sygv`` (what ``scipy.linalg.eigh(K, M)`` calls),
@@ -182,7 +182,7 @@ def energy_shares(M, phi):
 MIXED_SHARE = 0.5
 
 
-def _names(coordinates, shares):
+def mode_names(coordinates, shares):
     """Each mode named after the coordinate holding most of its kinetic energy.
 
     Names need not be unique by physics (a rider on a seat can add a second
@@ -198,7 +198,7 @@ def _names(coordinates, shares):
     return names
 
 
-def _damped_groups(M, C, K, phi):
+def damped_groups(M, C, K, phi):
     """The damped eigenvalues, two per undamped mode, matched by modal projection.
 
     Each eigenvector's displacement part ``v`` is projected on the mass-normalised
@@ -272,15 +272,15 @@ def modal_analysis(model, params=None):
                                "the parameters are too extreme for double precision "
                                "(check masses, inertia and stiffnesses)")
     try:
-        w2, phi = _generalised_eigh(K, M)
-        groups = _damped_groups(M, C, K, phi)
+        w2, phi = generalised_eigh(K, M)
+        groups = damped_groups(M, C, K, phi)
     except (np.linalg.LinAlgError, ValueError):
         raise extreme from None
     undamped = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     shares = energy_shares(M, phi)
     if not np.all(np.isfinite(shares)):
         raise extreme
-    names = _names(coords, shares)
+    names = mode_names(coords, shares)
     modes = []
     for i, name in enumerate(names):
         l1, l2 = groups[i]

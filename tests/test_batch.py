@@ -13,7 +13,7 @@ import pytest
 from motovert.analysis.modal_batch import _undamped
 from motovert.analysis.ride_batch import ride_batch
 from motovert.errors import InputError, ParameterError
-from motovert.modal import _generalised_eigh, modal_analysis, modal_batch
+from motovert.modal import generalised_eigh, modal_analysis, modal_batch
 from motovert.models import get_model
 from motovert.ride import ride_response
 
@@ -110,7 +110,7 @@ def test_cholesky_path_matches_modal_analysis_on_a_coupled_mass_matrix():
     K = B @ np.swapaxes(B, -1, -2) + np.eye(3)
     w2, phi = _undamped(M, K)
     for i in range(20):
-        ref_w2, ref_phi = _generalised_eigh(K[i], M[i])
+        ref_w2, ref_phi = generalised_eigh(K[i], M[i])
         assert w2[i] == pytest.approx(ref_w2, rel=1e-12)  # same factorisation: round-off
         assert np.abs(phi[i]) == pytest.approx(np.abs(ref_phi), rel=1e-9, abs=1e-12)
 

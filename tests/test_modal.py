@@ -24,7 +24,7 @@ from matplotlib.axes import Axes
 from references.lagrangian import half_car_bounce_pitch, motorcycle, quarter_car
 
 from motovert.lti import state_space
-from motovert.modal import _names, energy_shares, modal_analysis
+from motovert.modal import energy_shares, modal_analysis, mode_names
 from motovert.models import get_model
 
 KEYS = ("M", "C", "K", "E_road", "E_road_vel", "E_force")
@@ -360,8 +360,8 @@ def test_energy_shares_with_inertial_coupling_sum_to_one():
 def test_repeated_dominant_coordinates_are_counted_not_renamed():
     # two modes both dominated by theta (as a rider on a seat gives): both are pitch modes
     shares = np.array([[0.45, 0.30, 0.25], [0.30, 0.45, 0.25], [0.25, 0.25, 0.50]])
-    assert _names(["z_s", "theta", "z_r"], shares[[0, 1, 1]]) == ["bounce", "pitch", "pitch 2"]
-    assert _names(["z_s", "theta", "z_r"], shares) == ["bounce", "pitch", "rider"]
+    assert mode_names(["z_s", "theta", "z_r"], shares[[0, 1, 1]]) == ["bounce", "pitch", "pitch 2"]
+    assert mode_names(["z_s", "theta", "z_r"], shares) == ["bounce", "pitch", "rider"]
 
 
 def test_mixed_and_overdamped_modes_say_so():

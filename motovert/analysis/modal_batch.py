@@ -208,7 +208,7 @@ def _inverse(M):
     return np.eye(n) / np.einsum("...ii->...i", M)[..., None, :]
 
 
-def _state_eigenvalues(M, C, K):
+def state_eigenvalues(M, C, K):
     """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
     m, n = M.shape[0], M.shape[-1]
     Minv = _inverse(M)
@@ -227,7 +227,7 @@ def _chunk_modes(M, C, K, coords, code):
     with np.errstate(all="ignore"):  # invalid rows carry the base matrices; NaN is per row
         try:
             w2, phi = _undamped(M, K)
-            lam = _state_eigenvalues(M, C, K)
+            lam = state_eigenvalues(M, C, K)
         except np.linalg.LinAlgError:  # one singular set spoils the stack: all one by one
             return _rows_one_by_one(M, C, K, coords, code, values, names, np.arange(m))
     code = mark_rate_spread(code, np.abs(lam))
@@ -339,7 +339,7 @@ def _fill(values, rows, w2, a, b):
 
 def _name_rows(coords, shares):
     """Names (m, n) by ``modal_analysis``'s rule, one call of it per distinct pattern."""
-    from motovert.modal import _names
+    from motovert.modal import mode_names
 
     dominant = np.argmax(shares, axis=-1)  # (m, n modes)
     out = np.empty(dominant.shape, dtype=f"<U{_name_width(coords)}")
@@ -347,19 +347,19 @@ def _name_rows(coords, shares):
     keys, first, inverse = np.unique(code, return_index=True, return_inverse=True)
     for p in range(keys.size):
         onehot = np.eye(len(coords))[dominant[first[p]]]
-        out[inverse.ravel() == p] = _names(coords, onehot)
+        out[inverse.ravel() == p] = mode_names(coords, onehot)
     return out
 
 
 def _rows_one_by_one(M, C, K, coords, code, values, names, rows):
     """``modal_analysis``'s one-set algorithm for the given rows (code 3 where it fails)."""
-    from motovert.modal import _damped_groups, _generalised_eigh, _names, energy_shares
+    from motovert.modal import damped_groups, energy_shares, generalised_eigh, mode_names
 
     for i in rows:
         try:
             with np.errstate(all="ignore"):
-                w2, phi = _generalised_eigh(K[i], M[i])
-                groups = _damped_groups(M[i], C[i], K[i], phi)
+                w2, phi = generalised_eigh(K[i], M[i])
+                groups = damped_groups(M[i], C[i], K[i], phi)
                 shares = energy_shares(M[i], phi)
             lam = np.abs(np.array(groups, complex)).ravel()
             if code[i] == 0:
@@ -374,5 +374,5 @@ def _rows_one_by_one(M, C, K, coords, code, values, names, rows):
             continue
         pairs = np.array(groups, complex)  # (n, 2)
         _fill(values, [i], w2[None], pairs[None, :, 0], pairs[None, :, 1])
-        names[i] = _names(coords, shares)
+        names[i] = mode_names(coords, shares)
     return values, names, code

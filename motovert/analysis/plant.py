@@ -20,7 +20,7 @@ from motovert.graph import numeric_function, state_matrix
 
 # Eigendecomposition of A is used for the state-space resolvent while cond(V) stays below
 # this; the round-off of C V diag(1/(s - lambda)) V^-1 B is then ~cond(V) eps ~ 1e-10.
-_EIG_COND_LIMIT = 1e6
+EIG_COND_LIMIT = 1e6
 _SOLVE_CHUNK = 2048  # frequencies per batched solve of the state-space fallback
 
 # --------------------------------------------------------------------------- systems
@@ -270,7 +270,7 @@ def _state_space_response(sys, s, cols, rows):
     if nx == 0:
         return np.broadcast_to(D.astype(complex)[..., None], D.shape + (s.size,)).copy()
     lam, V = np.linalg.eig(A)
-    if np.linalg.cond(V) < _EIG_COND_LIMIT:
+    if np.linalg.cond(V) < EIG_COND_LIMIT:
         # H[o, i, f] = sum_k (C V)[o, k] (V^-1 B)[k, i] / (s_f - lambda_k): one product
         CV, VB = C @ V, np.linalg.solve(V, B)
         W = (CV[:, None, :] * VB.T[None, :, :]).reshape(nout * nin, nx)

@@ -5,7 +5,7 @@ Row i is :func:`motovert.ride.ride_sweep` (and, at one road and speed,
 integration grid (the ride module's log grid, refined around a set's lightly damped poles),
 the same exact second-order frequency response (evaluated from poles and residues, see
 :func:`_residue_response`), the same ISO 2631-1 Wk/We weights and the same band integral with
-analytic tails (the ride module's ``_integrate``, fed all sets of a stack as extra columns
+analytic tails (the ride module's ``integrate_spectra``, fed all sets of a stack as extra columns
 when they share a wheelbase delay).  What the batch saves is the per-set set-up of the model,
 the grid, the weighting curves and the Python work around them, and the solve per grid
 frequency: each set's response comes from its poles and residues in one product over the
@@ -28,7 +28,16 @@ from motovert.analysis._batch import (
     evaluate_chunk,
     mark_rate_spread,
 )
-from motovert.analysis.modal_batch import _state_eigenvalues
+from motovert.analysis.modal_batch import state_eigenvalues
+from motovert.analysis.ride_setup import check_speeds, road_values, setup_ride, wheel_key
+from motovert.analysis.ride_spectral import (
+    DEFAULT_BAND_HZ,
+    DEFAULT_POINTS_PER_DECADE,
+    Spectra,
+    integrate_spectra,
+    overflow_guard,
+    ride_frequency_grid,
+)
 
 __all__ = ["RideBatch", "ride_batch"]
 
@@ -123,48 +132,47 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
     >>> b.rms["acc_s"].shape, b.valid.tolist()
     ((2, 1, 1), [True, True])
     """
-    from motovert import ride
     from motovert.models import as_model
 
     model = as_model(model)
     checked = check_samples(model, params, samples)
-    band_hz = ride.DEFAULT_BAND_HZ if band_hz is None else band_hz
-    ppd = ride.DEFAULT_POINTS_PER_DECADE if points_per_decade is None else points_per_decade
-    setup = ride._setup(model, checked.pset, outputs, None, None, waviness, comfort_output)
-    V = ride._speeds(speeds)
-    labels, gds = ride._road_values(road_classes, gd_n0, check_choice(
+    band_hz = DEFAULT_BAND_HZ if band_hz is None else band_hz
+    ppd = DEFAULT_POINTS_PER_DECADE if points_per_decade is None else points_per_decade
+    setup = setup_ride(model, checked.pset, outputs, None, None, waviness, comfort_output)
+    V = check_speeds(speeds)
+    labels, gds = road_values(road_classes, gd_n0, check_choice(
         bound, "road class bound", ("mean", "lower", "upper")))
-    base_grid = ride.ride_frequency_grid(band_hz, ppd)
+    base_grid = ride_frequency_grid(band_hz, ppd)
     columns = _columns(setup)
     n, shape = checked.n, (checked.n, V.size, gds.size)
     rms = {c: np.full(shape, np.nan) for c in columns}
     tyre_edges = _tyre_edges(model, setup)
-    loads = {ride._wheel(o): np.full(n, np.nan) for o in tyre_edges}
+    loads = {wheel_key(o): np.full(n, np.nan) for o in tyre_edges}
     failure = np.zeros(n, np.int8)
-    with ride._overflow_guard(V, gds, setup.waviness, band_hz, None):
+    with overflow_guard(V, gds, setup.waviness, band_hz, None):
         for start, stop in chunk_bounds(n, chunk_size):
             numeric, code = evaluate_chunk(model, checked, start, stop)
-            lam = _state_eigenvalues(numeric.M, numeric.C, numeric.K)
+            lam = state_eigenvalues(numeric.M, numeric.C, numeric.K)
             code = mark_rate_spread(code, np.abs(lam))
             code[(code == 0) & _unstable(lam)] = _UNSTABLE
             failure[start:stop] = code
             ok = np.flatnonzero(code == 0)
             for o, edge in tyre_edges.items():
-                loads[ride._wheel(o)][start + ok] = np.abs(numeric.static_forces[edge][ok])
+                loads[wheel_key(o)][start + ok] = np.abs(numeric.static_forces[edge][ok])
             Y = model.output_maps(numeric)
             Y = {k: v[:, [model.output_names.index(o) for o in setup.outputs]]
                  for k, v in Y.items()}
             wheelbase = _wheelbase(model, numeric)
-            for rows, f in _grids(ride, lam, ok, base_grid, band_hz, ppd):
+            for rows, f in _grids(lam, ok, base_grid, band_hz, ppd):
                 weights = _weights(setup, f)
                 for i in range(0, rows.size, _STACK):
                     part = rows[i:i + _STACK]
-                    out = _variances(ride, setup, (model, numeric, Y, wheelbase, part, weights),
+                    out = _variances(setup, (model, numeric, Y, wheelbase, part, weights),
                                      f, V, columns)
                     for c in columns:
                         rms[c][start + part] = np.sqrt(out[c][..., None] * gds)
     weighted = {c: rms.pop(c, None) for c in ("weighted_acc_wk", "weighted_acc_we")}
-    ratio = {ride._wheel(o): rms[o] / loads[ride._wheel(o)][:, None, None]
+    ratio = {wheel_key(o): rms[o] / loads[wheel_key(o)][:, None, None]
              for o in tyre_edges}
     return RideBatch(model.name, checked.pset.name, V, labels, gds, rms,
                      {o: model.outputs[o].unit for o in rms}, weighted["weighted_acc_wk"],
@@ -198,7 +206,7 @@ def _unstable(lam):
     return np.any(moving & (lam.real >= -1e-9 * np.abs(lam)), axis=-1)
 
 
-def _grids(ride, lam, rows, base_grid, band_hz, ppd):
+def _grids(lam, rows, base_grid, band_hz, ppd):
     """``(rows, grid)`` groups: rows with no pole to refine share the plain log grid; each
     other row gets its own grid (``ride_frequency_grid`` with its poles)."""
     lo, hi = float(base_grid[0]), float(base_grid[-1])
@@ -208,7 +216,7 @@ def _grids(ride, lam, rows, base_grid, band_hz, ppd):
               & ~(gamma > 4 * step * fd)).any(axis=-1)
     plain = rows[~refine[rows]]
     groups = [(plain, base_grid)] if plain.size else []
-    groups += [(np.array([r]), ride.ride_frequency_grid(band_hz, ppd, lam[r]))
+    groups += [(np.array([r]), ride_frequency_grid(band_hz, ppd, lam[r]))
                for r in rows[refine[rows]]]
     return groups
 
@@ -287,7 +295,7 @@ def _wheelbase(model, numeric):
 
 def _stack_response(model, numeric, Y, setup, f, inputs, rows):
     """Response (m, n_out, n_in, nf) of the chunk's ``rows`` on the grid ``f``."""
-    from motovert.frequency import _EIG_COND_LIMIT, Plant
+    from motovert.analysis.plant import EIG_COND_LIMIT, Plant
 
     M, C, K = numeric.M[rows], numeric.C[rows], numeric.K[rows]
     n = M.shape[-1]
@@ -297,7 +305,7 @@ def _stack_response(model, numeric, Y, setup, f, inputs, rows):
     A[:, n:, :n], A[:, n:, n:] = -Minv @ K, -Minv @ C
     lam, V = np.linalg.eig(A)
     H = _residue_response(model, numeric, Y, lam, V, f, inputs, rows)
-    bad = np.flatnonzero(~(np.linalg.cond(V) < _EIG_COND_LIMIT))
+    bad = np.flatnonzero(~(np.linalg.cond(V) < EIG_COND_LIMIT))
     for j in bad:  # a nearly defective set: the frequency module's solve per frequency
         one = {k: (v[rows[j]] if np.ndim(v) else v) for k, v in numeric.values.items()}
         plant = Plant(model, {k: one[k] for k in model.schema})
@@ -314,7 +322,7 @@ def _weights(setup, f):
             if o is not None]
 
 
-def _variances(ride, setup, stack, f, V, columns):
+def _variances(setup, stack, f, V, columns):
     """Variance per unit Gd(n0) (m, n_v) of every column for a stack of sets on grid f."""
     model, numeric, Y, wheelbase, rows, weights = stack
     front, rear, single = setup.plant.roads
@@ -344,8 +352,8 @@ def _variances(ride, setup, stack, f, V, columns):
     for tau in np.unique(taus, axis=1).T:
         same = np.flatnonzero(np.all(taus == tau[:, None], axis=0))
         a, x = (A, X) if same.size == m else (A[same], None if X is None else X[same])
-        spectra = ride._Spectra(f, a.reshape(-1, f.size),
+        spectra = Spectra(f, a.reshape(-1, f.size),
                                 None if x is None else x.reshape(-1, f.size), g, columns)
-        total, _, _ = ride._integrate(spectra, V, tau, setup.waviness)
+        total, _, _ = integrate_spectra(spectra, V, tau, setup.waviness)
         out[same] = np.moveaxis(total.reshape(V.size, same.size, len(columns)), 1, 0)
     return {c: out[..., k] for k, c in enumerate(columns)}

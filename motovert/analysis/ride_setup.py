@@ -80,7 +80,7 @@ def road_values(road_classes, gd_n0, bound):
     return labels, np.array([iso8608.gd_n0(c, bound) for c in labels])
 
 
-def _wheel(name):
+def wheel_key(name):
     """Wheel key of a tyre-force output: ``tire_force_front`` -> ``front``, else ``wheel``."""
     suffix = name[len("tire_force"):].lstrip("_")
     return suffix or "wheel"
@@ -91,7 +91,7 @@ def _static_tire_loads(plant, tyres, static_loads):
     if static_loads is not None:
         loads = {}
         for o in tyres:
-            value = static_loads.get(o, static_loads.get(_wheel(o)))
+            value = static_loads.get(o, static_loads.get(wheel_key(o)))
             if value is not None:
                 loads[o] = check_positive(value, f"static load of {o}", "N", error=InputError)
         return loads
@@ -157,7 +157,7 @@ def tyre_metrics(setup, rms):
     for o in setup.tyres:
         if o not in setup.loads:
             continue
-        key, load = _wheel(o), setup.loads[o]
+        key, load = wheel_key(o), setup.loads[o]
         loads[key] = load
         ratio[key] = rms[o] / load
         lift[key] = 0.5 * special.erfc(load / (math.sqrt(2.0) * np.maximum(rms[o], 1e-300)))

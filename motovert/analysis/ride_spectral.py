@@ -103,7 +103,7 @@ def _trapezoid_weights(f):
 
 
 @dataclass
-class _Spectra:
+class Spectra:
     f: np.ndarray
     A: np.ndarray  # (n_col, nf): |H_f|^2 + |H_r|^2 (or |H|^2 for one road)
     X: np.ndarray | None  # (n_col, nf): H_f conj(H_r)
@@ -138,7 +138,7 @@ def _spectra(setup, f):
     g = setup.n0**setup.waviness * f ** (-setup.waviness)
     if single.endswith("_vel"):
         g = g * (2 * np.pi * f) ** 2
-    return _Spectra(f, A, X, g, columns, Hf, Hr)
+    return Spectra(f, A, X, g, columns, Hf, Hr)
 
 
 def _expn(n_max, z):
@@ -153,7 +153,7 @@ def _expn(n_max, z):
     return np.array(out)
 
 
-def _integrate(sp_, speeds, taus, waviness):
+def integrate_spectra(sp_, speeds, taus, waviness):
     """Variance per unit Gd(n0) (n_v, n_col), tail shares (n_v, n_col), band-limited flags."""
     f, g = sp_.f, sp_.g
     wg = _trapezoid_weights(f) * g
@@ -235,7 +235,7 @@ def spectral_sweep(setup, speeds, gds, band_hz, points_per_decade, freq_hz):
          ride_frequency_grid(band_hz, points_per_decade, plant.poles()))
     spectra = _spectra(setup, f)
     taus = delays(plant, speeds)
-    var, tail, flags = _integrate(spectra, speeds, taus, setup.waviness)
+    var, tail, flags = integrate_spectra(spectra, speeds, taus, setup.waviness)
     rms = {c: np.sqrt(np.outer(var[:, k], gds)) for k, c in enumerate(spectra.columns)}
     return f, spectra, taus, rms, {c: tail[:, k] for k, c in enumerate(spectra.columns)}, [
         c for c, fl in zip(spectra.columns, flags, strict=True) if fl]
