@@ -21,7 +21,11 @@ from motovert.models import MODELS, get_model
 from motovert.ride import ride_response
 
 
-@pytest.fixture(scope="module", params=MODELS)
+#: The vertical models: a planar model is refused (see the test below).
+VERTICAL = [m for m in MODELS if "inplane" not in m]
+
+
+@pytest.fixture(scope="module", params=VERTICAL)
 def case(request):
     model = get_model(request.param)
     return model, model.params().to_dict(), sensitivity(model)
@@ -233,3 +237,10 @@ def test_docstring_examples():
 
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted >= 3 and result.failed == 0
+
+
+@pytest.mark.parametrize("name", [m for m in MODELS if m not in VERTICAL])
+def test_a_planar_model_is_refused_by_name(name):
+    with pytest.raises(InputError, match=f"{name} is a planar mechanism, whose rows are "
+                                         "numeric only"):
+        sensitivity(get_model(name))
