@@ -14,7 +14,7 @@ __all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_BUMP", "Bump", "BUILTIN_MODELS", "MODEL
 #: Names of the built-in models, each the module ``motovert.models.<name>`` with its
 #: ``build()``: spelled once, here, so the command line can list them without building any.
 BUILTIN_MODELS = ("motorcycle", "quarter_car", "half_car", "motorcycle_rider",
-                  "motorcycle_inplane")
+                  "motorcycle_inplane", "motorcycle_inplane_rider")
 
 #: Suffixes of graph files that a model name may be instead (:func:`motovert.models.load_model`).
 MODEL_FILE_SUFFIXES = (".toml", ".json")

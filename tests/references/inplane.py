@@ -194,16 +194,13 @@ def _hand_geometry(zs, th, s, be) -> dict:
     }
 
 
-@lru_cache(maxsize=1)
-def _hand() -> dict:
+def hand_energies(q, qd, road, road_vel, force) -> tuple:
+    """The bike's hand-written ``(geo, T, V, R, W)`` in the minimal coordinates ``q`` (the
+    first four of ``q``; a model extending the bike, e.g. with a rider, passes more and adds
+    its own terms)."""
     P = _P
-    q = sp.symbols("z_s theta s beta")
-    qd = sp.symbols("z_s_dot theta_dot s_dot beta_dot")
-    road = sp.symbols("road_front road_rear")
-    road_vel = sp.symbols("road_front_dot road_rear_dot")
-    force = sp.symbols("force_front force_rear")
-    zs, th, s, be = q
-    geo = _hand_geometry(*q)
+    zs, th, s, be = q[:4]
+    geo = _hand_geometry(zs, th, s, be)
     qm, qdm = sp.Matrix(q), sp.Matrix(qd)
 
     def vel(pos):
@@ -251,6 +248,23 @@ def _hand() -> dict:
         + P["c_tf"] * tyre_rate_f**2 + P["c_tr"] * tyre_rate_r**2
     ) / 2  # fmt: skip
     work = force[0] * s + force[1] * ext_rear
+    geo = {**geo, "shock_length": length, "shock_extension": ext_rear}
+    return geo, kinetic, potential, dissipation, work
+
+
+@lru_cache(maxsize=1)
+def _hand() -> dict:
+    P = _P
+    q = sp.symbols("z_s theta s beta")
+    qd = sp.symbols("z_s_dot theta_dot s_dot beta_dot")
+    road = sp.symbols("road_front road_rear")
+    road_vel = sp.symbols("road_front_dot road_rear_dot")
+    force = sp.symbols("force_front force_rear")
+    zs, th, s, be = q
+    qm = sp.Matrix(q)
+    zero_q = dict.fromkeys(q, 0)
+    geo, kinetic, potential, dissipation, work = hand_energies(q, qd, road, road_vel, force)
+    length, ext_rear = geo["shock_length"], geo["shock_extension"]
     lin = linearise_energies(
         kinetic, potential, dissipation, work, q, qd, road, road_vel, force,
         [P[k] for k in PRELOADS],
