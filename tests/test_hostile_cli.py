@@ -61,7 +61,7 @@ CASES = [
     (["modes", "extra"], 2, "unrecognized arguments: extra"),
     (["modes", "--model", "bike"], 2,
      "unknown model 'bike'; valid: motorcycle, quarter_car, half_car, motorcycle_rider, "
-     "motorcycle_inplane or a graph file"),
+     "motorcycle_inplane, motorcycle_inplane_rider or a graph file"),
     # parameter files and names
     (["modes", "--params", "nosuch"], 2, "unknown motorcycle parameter set 'nosuch'"),
     (["modes", "--params", "{tmp}/missing.toml"], 2, "missing.toml' does not exist"),

@@ -44,7 +44,7 @@ def full_message(text):
 
 def test_models_and_their_names():
     assert MODELS == ("motorcycle", "quarter_car", "half_car", "motorcycle_rider",
-                      "motorcycle_inplane")
+                      "motorcycle_inplane", "motorcycle_inplane_rider")
     bike = get_model("motorcycle")
     assert bike.coordinates == ["z_s", "theta", "z_uf", "z_ur"]
     assert bike.road_inputs == ["road_front", "road_rear"]
@@ -63,7 +63,7 @@ def test_get_model_formulates_once_per_process():
 
 def test_unknown_model_name_lists_the_valid_ones():
     msg = ("unknown model 'scooter'; valid: 'motorcycle', 'quarter_car', 'half_car', "
-           "'motorcycle_rider', 'motorcycle_inplane'")
+           "'motorcycle_rider', 'motorcycle_inplane', 'motorcycle_inplane_rider'")
     with pytest.raises(InputError, match=full_message(msg)):
         get_model("scooter")
 
