@@ -111,6 +111,8 @@ CORNERS["motorcycle_rider"] = CORNERS["motorcycle"]
 #: The in-plane bike: the actuators act along the fork axis and the shock line, in parallel
 #: with them; the travels are the fork's and the shock's extensions.
 CORNERS["motorcycle_inplane"] = CORNERS["motorcycle"]
+#: Its rider model: the same corners (the rider sits on the frame, not on them).
+CORNERS["motorcycle_inplane_rider"] = CORNERS["motorcycle"]
 
 
 def corners(model):
