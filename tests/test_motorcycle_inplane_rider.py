@@ -120,3 +120,30 @@ def test_cli_ride_weights_the_rider(capsys):
     payload = _run(capsys, "ride", *MODEL, "--json")
     assert payload["model"] == "motorcycle_inplane_rider"
     assert payload["comfort_point"] == "acc_r"
+
+
+def test_rider_outputs_are_the_seat_kinematics(rider):
+    """Closed forms of the rider outputs (first order, q = z_s, theta, z_uf, z_ur, z_r): the
+    seat point is at z_s - l_r theta, so travel_seat = z_r - z_s + l_r theta, acc_seat its
+    frame part's second derivative, seat_force = -(k_r travel + c_r travel') (compression
+    positive, as motorcycle_rider).  Rows are exact derivatives: 1e-12 of the largest."""
+    values = SETS["sport"][0]
+    num = rider.numeric(values)
+    rows = rider.output_maps(num)
+    k, c, l_r = values["k_r"], values["c_r"], values["l_r"]
+    travel = np.array([-1.0, l_r, 0.0, 0.0, 1.0])
+    zero, e5 = np.zeros(5), np.eye(5)[4]
+    expected = {
+        "z_r": {"q": e5, "qd": zero, "qdd": zero},
+        "acc_r": {"q": zero, "qd": zero, "qdd": e5},
+        "acc_seat": {"q": zero, "qd": zero, "qdd": np.array([1.0, -l_r, 0.0, 0.0, 0.0])},
+        "travel_seat": {"q": travel, "qd": zero, "qdd": zero},
+        "seat_force": {"q": -k * travel, "qd": -c * travel, "qdd": zero},
+    }
+    for name, parts in expected.items():
+        i = rider.output_names.index(name)
+        for key, row in parts.items():
+            scale = max(1.0, np.max(np.abs(row)))
+            assert np.max(np.abs(rows[key][i] - row)) <= 1e-12 * scale, (name, key)
+        for key in ("road", "road_vel", "force"):
+            assert np.max(np.abs(rows[key][i])) <= 1e-12, (name, key)
