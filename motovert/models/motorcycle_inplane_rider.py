@@ -143,7 +143,9 @@ def motorcycle_inplane_rider_graph():
     graph = inplane.motorcycle_inplane_graph(name="motorcycle_inplane_rider")
     graph.add_node("St").add_node("R")
     graph.add(PlanarArm("Ts", "E", "St", r0=(-l_r, 0)))
-    graph.add(FloatingJoint("Jrd", "Q", "R", r0=(x_G - l_r, z_G + SEAT_LINE_M), z="z_r"))
+    # exact (rational) so the solved seat preload prints as g m_r, not 1.0 g m_r
+    line = sp.nsimplify(SEAT_LINE_M)
+    graph.add(FloatingJoint("Jrd", "Q", "R", r0=(x_G - l_r, z_G + line), z="z_r"))
     graph.add(PlanarMass("M6", "Q", "R", m=m_r))
     graph.add(LineSpringDamper("K5", "St", "R", k=k_r, c=c_r, preload=PRELOADS[-1]))
     graph.add(PlanarForceDriver("Fr", "Q", "R", value=-m_r * sp.Symbol("g"), direction="z"))
