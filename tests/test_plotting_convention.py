@@ -41,7 +41,17 @@ def results():
             "ride": ride_response(model, road_class="C", speed=20.0),
             "sweep": ride_sweep(model, speeds=[10.0, 20.0], road_classes="AB"),
             "sim": simulate(model, road=road, speed=10.0, duration=0.6, dt=2e-3),
-            "active": compare(model, controller="skyhook", road_class="C", speed=20.0)}
+            "active": compare(model, controller="skyhook", road_class="C", speed=20.0),
+            "hardware": _hardware_set(model)}
+
+
+def _hardware_set(model):
+    """The quarter car with an asymmetric damper curve (issue 16's table keys)."""
+    from motovert.models import ParameterSet
+
+    return ParameterSet.from_toml(model.schema, model.params().to_toml()
+                                  + "[curves.damper_rear]\nvelocity = [-1.0, 0.0, 1.0]\n"
+                                  "force = [-600.0, 0.0, 1800.0]\n")
 
 
 def _calls(r):
@@ -63,7 +73,19 @@ def _calls(r):
         "mode_shape_vehicle_plot": (
             lambda ax: mp.mode_shape_vehicle_plot(r["modes"], geometry, ax=ax), n_modes),
         "pole_map_plot": (lambda ax: mp.pole_map_plot(r["modes"], ax=ax), 1),
+        # one corner: damper and spring panels (a linear spring is a text panel)
+        "hardware_plot": (lambda ax: mp.hardware_plot(r["hardware"], ax=ax), 2),
+        "equivalent_plot": (lambda ax: mp.equivalent_plot(_sweep(r), ax=ax), 1),
     }
+
+
+def _sweep(r):
+    from motovert.suspension.equivalent import equivalent_sweep
+
+    if "sweep_eq" not in r:
+        r["sweep_eq"] = equivalent_sweep(r["model"], r["hardware"], road_classes="B",
+                                         speeds=[10.0, 20.0])
+    return r["sweep_eq"]
 
 
 def _panels(r, name):

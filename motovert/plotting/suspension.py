@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from motovert.plotting._axes import panel_axes
+
 __all__ = ["hardware_plot", "equivalent_plot"]
 
 
@@ -12,7 +14,7 @@ def _span(points, extra):
     return np.linspace(lo - pad, hi + pad, 400)
 
 
-def hardware_plot(params, equivalent=None, fig=None):
+def hardware_plot(params, equivalent=None, ax=None, fig=None):
     """The damper and spring curves (with bump stops) of each corner of a parameter set.
 
     Each panel shows the curve used by the nonlinear simulation (knots marked), its
@@ -25,14 +27,16 @@ def hardware_plot(params, equivalent=None, fig=None):
         A set with :attr:`~motovert.models.ParameterSet.hardware`.
     equivalent : EquivalentResult, optional
         From :func:`motovert.suspension.equivalent.equivalent_linearisation`.
+    ax : sequence of matplotlib.axes.Axes, optional
+        Two Axes per corner (damper, spring), row by row, to draw into (their figure keeps
+        its layout).
     fig : matplotlib.figure.Figure, optional
+        The older way of giving the figure: it is cleared and laid out.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     from motovert.errors import InputError
     from motovert.suspension.equivalent import spring_curve
 
@@ -40,9 +44,12 @@ def hardware_plot(params, equivalent=None, fig=None):
     if hardware is None:
         raise InputError(f"parameter set {params.name!r} has no suspension hardware to plot")
     corners = list(hardware.corners.values())
-    if fig is None:
-        fig = plt.figure(figsize=(9.0, 3.0 * len(corners)))
-    axes = fig.subplots(len(corners), 2, squeeze=False)
+    own_layout = ax is None
+    if fig is not None:
+        fig.clear()
+        ax = list(fig.subplots(len(corners), 2, squeeze=False).ravel())
+    fig, flat = panel_axes(ax, 2 * len(corners), (9.0, 3.0 * len(corners)), cols=2)
+    axes = [flat[2 * i:2 * i + 2] for i in range(len(corners))]
     for row, corner in zip(axes, corners, strict=True):
         rms = equivalent.rms.get(corner.name) if equivalent is not None else None
         panels = [("damper", corner.damper, corner.damper_key, "extension rate v [m/s]",
@@ -85,11 +92,12 @@ def hardware_plot(params, equivalent=None, fig=None):
             ax.set_title(f"{corner.name} {kind} ({key})")
             ax.grid(True, lw=0.3)
             ax.legend(fontsize=8)
-    fig.tight_layout()
+    if own_layout:
+        fig.tight_layout()
     return fig
 
 
-def equivalent_plot(sweep, fig=None):
+def equivalent_plot(sweep, ax=None, fig=None):
     """Equivalent coefficients against speed, one line per road class (or against road
     class for one speed), with the tangent values for reference.
 
@@ -97,18 +105,22 @@ def equivalent_plot(sweep, fig=None):
     ----------
     sweep : dict
         From :func:`motovert.suspension.equivalent.equivalent_sweep`.
+    ax : matplotlib.axes.Axes or sequence of Axes, optional
+        One Axes per coefficient to draw into (their figure keeps its layout).
     fig : matplotlib.figure.Figure, optional
+        The older way of giving the figure: it is cleared and laid out.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     keys = list(sweep["coefficients"])
-    if fig is None:
-        fig = plt.figure(figsize=(5.0 * len(keys), 3.6))
-    axes = fig.subplots(1, len(keys), squeeze=False)[0]
+    own_layout = ax is None
+    if fig is not None:
+        fig.clear()
+        ax = list(fig.subplots(1, len(keys), squeeze=False)[0])
+    fig, axes = panel_axes(ax, len(keys), (5.0 * len(keys), 3.6), cols=len(keys))
+    axes = axes[:len(keys)]
     classes, speeds = sweep["road_classes"], np.asarray(sweep["speeds"])
     for ax, key in zip(axes, keys, strict=True):
         values = np.asarray(sweep["coefficients"][key])
@@ -126,5 +138,6 @@ def equivalent_plot(sweep, fig=None):
         ax.set_title(f"equivalent {key}")
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
+    if own_layout:
+        fig.tight_layout()
     return fig
