@@ -20,7 +20,6 @@ from motovert.modal import modal_analysis
 from motovert.models import MODELS, get_model
 from motovert.ride import ride_response
 
-
 #: The vertical models: a planar model is refused (see the test below).
 VERTICAL = [m for m in MODELS if "inplane" not in m]
 
