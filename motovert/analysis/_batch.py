@@ -61,17 +61,7 @@ def check_samples(model, params, samples):
                          f"{type(samples).__name__} {samples!r:.60}")
     arrays, n = {}, None
     for key, value in samples.items():
-        if key not in model.schema:
-            raise ParameterError(f"unknown {model.name} parameter {key!r}; valid: "
-                                 f"{', '.join(model.schema)}")
-        spec = model.schema[key]
-        try:
-            if value is None or isinstance(value, (str, bytes, Mapping)):
-                raise TypeError
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise ParameterError(f"samples of {spec.description} {key} must be numbers "
-                                 f"[{spec.unit}], got {value!r:.60}") from None
+        spec, arr = model.parameter_array(key, value, kind="numbers", prefix="samples of ")
         if arr.ndim != 1 or (n is not None and arr.size != n):
             raise InputError(f"samples of {key} must be a 1-D array of the same length as the "
                              f"others ({n if n is not None else 'n'}), got shape {arr.shape}")

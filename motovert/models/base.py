@@ -193,6 +193,43 @@ class VehicleModel:
     def _uses_gravity(self):
         return any(s.name == "g" for s in self.raw_eom.parameters)
 
+    def parameter_array(self, key, value, *, kind="a number or an array of numbers",
+                        prefix=""):
+        """A parameter's values as a float array, its key checked against the schema.
+
+        Parameters
+        ----------
+        key : str
+            A schema key.
+        value : float or array_like
+            The value(s) [the key's unit].
+        kind, prefix : str
+            Words of the message for values that are not numbers:
+            ``"{prefix}{description} {key} must be {kind} [{unit}]"``.
+
+        Returns
+        -------
+        (Spec, numpy.ndarray)
+
+        Raises
+        ------
+        ParameterError
+            An unknown key (the valid keys listed) or values that are not numbers; the
+            range is the caller's to check (one vectorised test).
+        """
+        if key not in self.schema:
+            raise ParameterError(f"unknown {self.name} parameter {key!r}; valid: "
+                                 f"{', '.join(self.schema)}")
+        spec = self.schema[key]
+        try:
+            if value is None or isinstance(value, (str, bytes, Mapping)):
+                raise TypeError
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{prefix}{spec.description} {key} must be {kind} "
+                                 f"[{spec.unit}], got {value!r:.60}") from None
+        return spec, arr
+
     def numeric(self, params=None, **arrays):
         """The numeric linear model (see :meth:`LinearModel.evaluate`).
 
@@ -210,17 +247,7 @@ class VehicleModel:
         pset = self.params(params)
         values = self.values(pset)
         for key, value in arrays.items():
-            if key not in self.schema:
-                raise ParameterError(f"unknown {self.name} parameter {key!r}; valid: "
-                                     f"{', '.join(self.schema)}")
-            spec = self.schema[key]
-            try:
-                if value is None or isinstance(value, (str, bytes, dict)):
-                    raise TypeError
-                arr = np.asarray(value, dtype=float)
-            except (TypeError, ValueError):
-                raise ParameterError(f"{spec.description} {key} must be a number or an array "
-                                     f"of numbers [{spec.unit}], got {value!r:.60}") from None
+            spec, arr = self.parameter_array(key, value)
             # one vectorised test; the first offending value gets the spec's own message
             flat = arr.ravel()
             out_of_range = {"positive": flat <= 0, "nonnegative": flat < 0,
