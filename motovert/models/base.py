@@ -16,7 +16,7 @@ from motovert.graph.expressions import as_expression
 from motovert.models.conditioning import check_well_posed
 from motovert.models.parameters import ParameterSet
 
-__all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY"]
+__all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY", "acceleration_of", "output_table"]
 
 #: Standard acceleration of gravity [m/s^2] (CGPM 1901), used for the weights.
 STANDARD_GRAVITY = 9.80665
@@ -343,3 +343,17 @@ class VehicleModel:
     def __repr__(self):
         return (f"<{type(self).__name__} {self.name}: q = [{', '.join(self.coordinates)}], "
                 f"inputs {self.road_inputs + self.force_inputs}>")
+
+
+def acceleration_of(expr, signals):
+    """The exact second time derivative of an expression of the coordinates.
+
+    ``sum_i e_{q_i} q_i'' + sum_ij e_{q_i q_j} q_i' q_j'`` in the plain signal symbols of
+    :attr:`motovert.graph.EquationsOfMotion.signals` (a point's height gives its vertical
+    acceleration [m/s^2], an angle its angular acceleration [rad/s^2]).
+    """
+    q, qd, qdd = signals.q, signals.qd, signals.qdd
+    grad = [sp.diff(expr, x) for x in q]
+    return sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)],
+                  *[sp.diff(grad[i], q[j]) * qd[i] * qd[j]
+                    for i in range(len(q)) for j in range(len(q))])

@@ -54,7 +54,7 @@ import sympy as sp
 
 from motovert.errors import GraphError, InputError, ParameterError
 from motovert.graph import Body, LinearGraph, Mass, MotionDriver, RigidArm, Tire
-from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
+from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel, acceleration_of
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["model_from_graph", "load_model", "FIELD_UNITS"]
@@ -377,22 +377,14 @@ def _planar_edge_outputs(eom, edge):
     return out
 
 
-def _acceleration(height, signals):
-    """Second time derivative of an expression of q: sum h_q q'' + h_qq q' q'."""
-    q, qd, qdd = signals.q, signals.qd, signals.qdd
-    grad = [sp.diff(height, x) for x in q]
-    return sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)],
-                  *[sp.diff(grad[i], q[j]) * qd[i] * qd[j]
-                    for i in range(len(q)) for j in range(len(q))])
-
 
 def _planar_body_outputs(model, chosen):
     """``acc_s`` and (for a rigid body) ``acc_theta`` of a planar body's centre node."""
     eom = model.eom
-    out = [Output("acc_s", _acceleration(eom.height[chosen.head], eom.signals), "m/s^2",
+    out = [Output("acc_s", acceleration_of(eom.height[chosen.head], eom.signals), "m/s^2",
                   f"vertical acceleration of the body {chosen.name!r} at its centre")]
     if getattr(chosen, "I", None) is not None:
-        out.append(Output("acc_theta", _acceleration(eom.angle[chosen.head], eom.signals),
+        out.append(Output("acc_theta", acceleration_of(eom.angle[chosen.head], eom.signals),
                           "rad/s^2", f"pitch acceleration of the body {chosen.name!r}"))
     return out
 

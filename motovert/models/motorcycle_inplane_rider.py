@@ -36,8 +36,8 @@ import sympy as sp
 
 from motovert.graph import FloatingJoint, LineSpringDamper, PlanarArm, PlanarForceDriver, PlanarMass
 from motovert.models import motorcycle_inplane as inplane
-from motovert.models.base import Output, VehicleModel
-from motovert.models.motorcycle_rider import _acceleration
+from motovert.models.base import Output, VehicleModel, acceleration_of
+from motovert.models.motorcycle_rider import rider_split
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "PRELOADS", "SEAT_LINE_M", "motorcycle_inplane_rider_graph",
@@ -92,9 +92,7 @@ def rider_off_the_frame(values, m_r, d):
     dict
         ``motorcycle_inplane_rider`` values without the seat's ``k_r`` and ``c_r``.
     """
-    m_b = values["m_s"] - m_r
-    e = m_r * d / m_b
-    inertia = values["I_y"] - m_b * e**2 - m_r * d**2
+    m_b, e, inertia = rider_split(values["m_s"], values["I_y"], m_r, d)
     return {**values, "m_s": m_b, "I_y": inertia, "x_G": values["x_G"] + e,
             "z_G": values["z_G"], "m_r": m_r, "l_r": d + e}
 
@@ -159,7 +157,7 @@ def _outputs(model):
         *inplane.inplane_outputs(model),
         Output("z_r", s["z_r"], "m", "rider vertical displacement"),
         Output("acc_r", s["z_r_ddot"], "m/s^2", "rider vertical acceleration"),
-        Output("acc_seat", _acceleration(eom.height["St"], eom.signals), "m/s^2",
+        Output("acc_seat", acceleration_of(eom.height["St"], eom.signals), "m/s^2",
                "frame vertical acceleration at the seat point, l_r behind the CG"),
         Output("travel_seat", eom.across["K5"], "m",
                "seat deflection z_r - (z_s - l_r theta) (extension positive)"),

@@ -28,10 +28,11 @@ import sympy as sp
 
 from motovert.graph import ForceDriver, Mass, RigidArm, SpringDamper
 from motovert.models import motorcycle
-from motovert.models.base import Output, VehicleModel, output_table
+from motovert.models.base import Output, VehicleModel, acceleration_of, output_table
 from motovert.models.parameters import Schema, Spec
 
-__all__ = ["SCHEMA", "SETS", "motorcycle_rider_graph", "build", "rider_off_the_frame"]
+__all__ = ["SCHEMA", "SETS", "motorcycle_rider_graph", "build", "rider_off_the_frame",
+           "rider_split"]
 
 SCHEMA = Schema("motorcycle_rider", {
     **{k: motorcycle.SCHEMA[k] for k in motorcycle.SCHEMA},
@@ -48,6 +49,22 @@ SCHEMA = Schema("motorcycle_rider", {
 
 #: Static preloads: the motorcycle's four and the seat's.
 PRELOADS = [*motorcycle.PRELOADS, sp.Symbol("F_seat")]
+
+
+def rider_split(m_s, I_y, m_r, d):
+    """A rigid body of mass ``m_s`` [kg] and pitch inertia ``I_y`` [kg m^2] less a point mass
+    ``m_r`` [kg] at ``d`` [m] behind its centre of mass on a horizontal line.
+
+    Returns
+    -------
+    (m_b, x_b, I_b)
+        The rest's mass [kg], its centre of mass ``x_b = m_r d / m_b`` [m] ahead of the
+        combined one (moments about the combined CG) and its inertia [kg m^2] about its own
+        centre, by the parallel-axis theorem ``I_y = I_b + m_b x_b^2 + m_r d^2``.
+    """
+    m_b = m_s - m_r
+    x_b = m_r * d / m_b
+    return m_b, x_b, I_y - m_b * x_b**2 - m_r * d**2
 
 
 def rider_off_the_frame(values, m_r, d):
@@ -76,9 +93,7 @@ def rider_off_the_frame(values, m_r, d):
     dict
         ``motorcycle_rider`` values without the seat's ``k_r`` and ``c_r``.
     """
-    m_b = values["m_s"] - m_r
-    x_b = m_r * d / m_b
-    inertia = values["I_y"] - m_b * x_b**2 - m_r * d**2
+    m_b, x_b, inertia = rider_split(values["m_s"], values["I_y"], m_r, d)
     return {**values, "m_s": m_b, "I_y": inertia, "a": values["a"] - x_b,
             "b": values["b"] + x_b, "m_r": m_r, "l_r": d + x_b}
 
@@ -132,15 +147,6 @@ def motorcycle_rider_graph():
     return graph
 
 
-def _acceleration(height, signals):
-    """Second time derivative of a point's height, exact: sum h_q q'' + h_qq q' q'."""
-    q, qd, qdd = signals.q, signals.qd, signals.qdd
-    first = sum(sp.diff(height, x) * a for x, a in zip(q, qdd, strict=True))
-    second = sum(sp.diff(height, x, y) * u * v
-                 for x, u in zip(q, qd, strict=True) for y, v in zip(q, qd, strict=True))
-    return first + second
-
-
 def _outputs(model):
     eom = model.eom
     return [
@@ -148,7 +154,7 @@ def _outputs(model):
         *output_table(model, [
             ("z_r", "signal", "z_r", "m", "rider vertical displacement"),
             ("acc_r", "signal", "z_r_ddot", "m/s^2", "rider vertical acceleration")]),
-        Output("acc_seat", _acceleration(eom.height["S"], eom.signals), "m/s^2",
+        Output("acc_seat", acceleration_of(eom.height["S"], eom.signals), "m/s^2",
                "frame vertical acceleration at the seat point, l_r behind the CG"),
         *output_table(model, [
             ("travel_seat", "across", "K5", "m",
