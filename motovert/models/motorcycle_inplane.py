@@ -33,6 +33,7 @@ import math
 import numpy as np
 import sympy as sp
 
+from motovert.errors import ParameterError
 from motovert.graph import (
     FloatingJoint,
     LineForce,
@@ -52,6 +53,20 @@ from motovert.models.parameters import Schema, Spec
 
 __all__ = ["SCHEMA", "SETS", "PRELOADS", "motorcycle_inplane_graph", "inplane_outputs",
            "wheel_rates", "characteristics", "build"]
+
+def _check_geometry(v):
+    """Refuse geometry whose values are each in range but make no bike (see Schema.check)."""
+    if v["epsilon"] >= math.pi / 2:  # the fork would lie flat or point forward
+        raise ParameterError("caster: steering axis from the vertical epsilon must be < pi/2 "
+                             f"[rad] (90 deg: a horizontal fork carries no load), got "
+                             f"{v['epsilon']}")
+    eye = _rear_geometry(v, 0.0)[2]
+    # relative to the wheelbase: a shock far shorter than the bike is a zero length in
+    # double precision (its line of action, the unit vector B - A, is then undefined)
+    if eye <= 1e-9 * v["p"]:
+        raise ParameterError("shock length, frame eye (x_A, z_A) to swingarm eye (d_B along "
+                             f"the swingarm), must be > 0 [m], got {eye:.3g}")
+
 
 SCHEMA = Schema("motorcycle_inplane", {
     "m_s": Spec("frame mass (chassis, engine, tank, rider held rigidly)", "kg"),
@@ -81,7 +96,7 @@ SCHEMA = Schema("motorcycle_inplane", {
     "c_tf": Spec("front tyre damping", "N s/m", "nonnegative", 0.0),
     "k_tr": Spec("rear tyre vertical stiffness", "N/m"),
     "c_tr": Spec("rear tyre damping", "N s/m", "nonnegative", 0.0),
-})
+}, check=_check_geometry)
 
 SPORT_NOTES = """\
 Geometry of a current 1000 cc sports bike in the static ride position with its rider

@@ -66,10 +66,13 @@ class Schema(Mapping):
     replaces, e.g. ``{"front": ("k_sf", "c_sf")}``.
     """
 
-    def __init__(self, model, specs, corners=None):
+    def __init__(self, model, specs, corners=None, check=None):
         self.model = model
         self._specs = dict(specs)
         self.corners = dict(corners or {})
+        #: Optional check of a whole set, ``check(values)``: raises ParameterError for
+        #: values each in range that together make no vehicle (e.g. a shock of no length).
+        self.check = check
 
     def __getitem__(self, key):
         return self._specs[key]
@@ -128,6 +131,8 @@ class ParameterSet(Mapping):
         #: ``"tangent"`` or ``"equivalent"`` with hardware, else None.
         self.linearisation = (linearisation or "tangent") if self.hardware else None
         self._values = {k: s.check(k, values.get(k, s.default)) for k, s in schema.items()}
+        if schema.check is not None:
+            schema.check(self._values)
 
     def __getitem__(self, key):
         try:
