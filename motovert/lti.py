@@ -186,12 +186,14 @@ def pade_order_for(tau, omega_max, minimum=6):
         If more than :data:`MAX_PADE_ORDER` would be needed (a long delay at low speed):
         use the exact delay of the frequency-domain methods instead.
     """
-    order = max(int(minimum), int(np.ceil(omega_max * tau)) + 1)
+    need = float(omega_max * tau)
+    # the order as a float first: a delay of 1e300 s would otherwise print 300 digits
+    order = max(int(minimum), int(np.ceil(need)) + 1) if need < 1e6 else need + 1
     if order > MAX_PADE_ORDER:
         raise InputError(f"the wheelbase delay tau = {tau:.3g} s is too long for a Pade state "
-                         f"space up to {omega_max / (2 * np.pi):.3g} Hz (needs order {order} "
-                         f"> {MAX_PADE_ORDER}); use a higher speed or the exact delay of the "
-                         "spectral (frequency-domain) methods")
+                         f"space up to {omega_max / (2 * np.pi):.3g} Hz (needs order "
+                         f"{order:.3g} > {MAX_PADE_ORDER}); use a higher speed or the exact "
+                         "delay of the spectral (frequency-domain) methods")
     return order
 
 
