@@ -305,7 +305,11 @@ def relative_model(model, params=None):
         # unit), so this is road - z_u; a planar bike's tilted road changes the static
         # deflection a little (0.25 % of the road difference on the in-plane sport set,
         # through the geometric stiffness), which is not a dynamic deflection.
-        if abs(S[j, k] - 1) > 0.05 or np.any(np.abs(np.delete(S[j], k)) > 0.05):
+        # The row holds for any static follow S; the check only guards the CORNERS table
+        # (a wheel not on this road follows it by ~0).  A soft tyre is no error: S[j, k] =
+        # 1 + (static load change) / (k_t r) is 1.05 on the planar sport set with k_tf = 8
+        # kN/m, 1.09 with 5 kN/m, which a tolerance of 0.05 refused.
+        if S[j, k] < 0.5 or np.any(np.abs(np.delete(S[j], k)) >= 0.5):
             raise InputError(f"the {corner.wheel} wheel does not follow road {corner.road} "
                              "statically: tyre deflection is undefined")
         rows[corner.tire_deflection] = (-np.eye(2 * n)[j], np.zeros(nr), np.zeros(nf))

@@ -60,7 +60,9 @@ def _check_geometry(v):
         raise ParameterError("caster: steering axis from the vertical epsilon must be < pi/2 "
                              f"[rad] (90 deg: a horizontal fork carries no load), got "
                              f"{v['epsilon']}")
-    eye = _rear_geometry(v, 0.0)[2]
+    arm = np.array([-v["x_P"], v["R_r"] - v["z_P"]])  # pivot -> axle, as _rear_geometry
+    eye = math.hypot(*(np.array([v["x_P"], v["z_P"]]) + v["d_B"] / math.hypot(*arm) * arm
+                       - np.array([v["x_A"], v["z_A"]])))
     # relative to the wheelbase: a shock far shorter than the bike is a zero length in
     # double precision (its line of action, the unit vector B - A, is then undefined)
     if eye <= 1e-9 * v["p"]:
