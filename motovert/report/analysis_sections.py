@@ -83,8 +83,8 @@ def ride(ctx):
                  "unbounded displacement variance) and left out of the tables.")
     if detail.weighted_acc_wk is not None:
         ctx.summarise("ride", "Comfort", f"at {detail.comfort_point}: a_w = "
-                      f"{detail.weighted_acc_wk:.3g} m/s\u00b2 (vector sum with pitch "
-                      f"{detail.weighted_acc_total:.3g} m/s\u00b2) on a class "
+                      f"{detail.weighted_acc_wk:#.3g} m/s\u00b2 (vector sum with pitch "
+                      f"{detail.weighted_acc_total:#.3g} m/s\u00b2) on a class "
                       f"{detail.road_class} road at {ctx.speed:g} m/s: {detail.comfort} "
                       f"(ISO 2631-1 Annex C); estimated VDV {detail.vdv_estimated:.3g} "
                       f"m/s\u00b9\u00b7\u2077\u2075 over {ctx.exposure_s:g} s")
