@@ -33,6 +33,12 @@ def _shock_on_its_swingarm_eye(v):
     ({"p": -1.405}, "wheelbase (front axle ahead of the rear axle) p must be > 0 [m], got "
                     "-1.405"),
     ({"x_G": float("nan")}, "x_G must be finite [m], got nan"),
+    # were accepted: a centre of mass 100 m ahead (a negative rear tyre load) and a shock
+    # eye 5 m along a 0.58 m swingarm
+    ({"x_G": 100.0}, "frame centre of mass x_G must lie between the axles, in (0, p) = "
+                     "(0, 1.405) [m], got 100"),
+    ({"d_B": 5.0}, "shock's swingarm eye d_B must lie on the swingarm, <= its length pivot "
+                   "to axle 0.5795 [m], got 5"),
 ])
 def test_impossible_planar_geometry_is_bad_input(change, message):
     values = _shock_on_its_swingarm_eye(SPORT) if change == "shock" else dict(SPORT, **change)

@@ -60,7 +60,14 @@ def _check_geometry(v):
         raise ParameterError("caster: steering axis from the vertical epsilon must be < pi/2 "
                              f"[rad] (90 deg: a horizontal fork carries no load), got "
                              f"{v['epsilon']}")
+    if not 0 < v["x_G"] < v["p"]:  # else a tyre carries a negative static load
+        raise ParameterError("frame centre of mass x_G must lie between the axles, in (0, "
+                             f"p) = (0, {v['p']:g}) [m], got {v['x_G']:g}")
     arm = np.array([-v["x_P"], v["R_r"] - v["z_P"]])  # pivot -> axle, as _rear_geometry
+    if v["d_B"] > math.hypot(*arm):
+        raise ParameterError("shock's swingarm eye d_B must lie on the swingarm, <= its "
+                             f"length pivot to axle {math.hypot(*arm):.4g} [m], got "
+                             f"{v['d_B']:g}")
     eye = math.hypot(*(np.array([v["x_P"], v["z_P"]]) + v["d_B"] / math.hypot(*arm) * arm
                        - np.array([v["x_A"], v["z_A"]])))
     # relative to the wheelbase: a shock far shorter than the bike is a zero length in
