@@ -82,3 +82,16 @@ def test_a_soft_front_tyre_keeps_its_tyre_deflection_row():
     C, Dw, Du = plant.rows(name)
     assert np.array_equal(C[0], -np.eye(2 * len(bike.coordinates))[j])
     assert not Dw.any() and not Du.any()
+
+
+def test_the_report_says_why_it_does_not_tune_the_planar_bike():
+    """It has tyres: the old note said "has no tyres or no default tuning parameters"."""
+    from motovert.models import get_model
+    from motovert.report.sections import Context
+    from motovert.report.tuning_section import tuning
+
+    bike = get_model("motorcycle_inplane")
+    html, data = tuning(Context(bike, bike.params()))
+    assert not data["applicable"] and "no tyres" not in html
+    assert ("motovert tune --model motorcycle_inplane --vary KEY,... --stroke-front M "
+            "--stroke-rear M tunes motorcycle_inplane.") in html

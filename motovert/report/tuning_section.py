@@ -26,11 +26,14 @@ def tuning(ctx):
     from motovert.analysis.tuning import DEFAULT_VARY, tune
 
     model = ctx.model
-    if not any(o.startswith("tire_force") for o in model.outputs) or (
-            model.name not in DEFAULT_VARY):
-        return (note(f"{model.name} has no tyres or no default tuning parameters; "
-                     "motovert tune --vary KEY,... tunes any model with tyres."),
-                {"applicable": False})
+    if not any(o.startswith("tire_force") for o in model.outputs):
+        return (note(f"{model.name} has no tyres: the setup tuning trades comfort against "
+                     "tyre load."), {"applicable": False})
+    if model.name not in DEFAULT_VARY:  # e.g. motorcycle_inplane: a shock's stroke differs
+        return (note(f"the report tunes only models with default tuning parameters and "
+                     f"strokes ({', '.join(DEFAULT_VARY)}); motovert tune --model "
+                     f"{model.name} --vary KEY,... --stroke-front M --stroke-rear M tunes "
+                     f"{model.name}."), {"applicable": False})
     result = tune(model, ctx.params, road_class=ctx.comfort_class, speed=ctx.speed,
                   n_points=REPORT_POINTS)
     vary = result.vary
