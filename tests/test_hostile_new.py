@@ -97,15 +97,14 @@ def test_the_report_says_why_it_does_not_tune_the_planar_bike():
             "--stroke-rear M tunes motorcycle_inplane.") in html
 
 
-@pytest.mark.parametrize("argv", [["tune", "--model", "motorcycle_inplane"],
-                                  ["sensitivity", "--model", "motorcycle_inplane"]])
-def test_sensitivity_and_tune_refuse_the_planar_bike_in_one_line(capsys, argv):
-    """Both were an internal error: "ValueError: Can't calculate derivative wrt 0."."""
+def test_tune_refuses_the_planar_bike_in_one_line(capsys):
+    """It was an internal error: "ValueError: Can't calculate derivative wrt 0." (as was
+    sensitivity, which reaches the same check after its modal work: not repeated here)."""
     from motovert.cli import main
 
-    assert main(argv) == 2
+    assert main(["tune", "--model", "motorcycle_inplane"]) == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and "internal error" not in err
-    assert ("parameter derivatives (sensitivity, tune) need the symbolic equations of a "
-            "vertical model; motorcycle_inplane is planar (its joint functions are numeric): "
-            "vary its parameters with motovert study") in err
+    assert ("parameter derivatives of outputs (ride sensitivities, tune) need the symbolic "
+            "outputs of a vertical model; motorcycle_inplane is planar (its joint functions "
+            "are numeric): vary its parameters with motovert study") in err

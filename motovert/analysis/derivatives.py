@@ -86,13 +86,15 @@ def model_derivatives(model, values, outputs, wrt=None):
     -------
     MatrixDerivatives
     """
-    if getattr(model.graph, "planar", False):
-        # its equations hold each joint's variable as an implemented (numeric) function of
-        # the coordinates: sympy cannot differentiate those by a parameter
-        raise InputError(f"parameter derivatives (sensitivity, tune) need the symbolic "
-                         f"equations of a vertical model; {model.name} is planar (its joint "
-                         "functions are numeric): vary its parameters with motovert study")
     outputs = tuple(outputs)
+    if outputs and getattr(model.graph, "planar", False):
+        # its outputs hold each joint's variable as an implemented (numeric) function of
+        # the coordinates: their static values (q = 0 inside d/dq f(q)) cannot be taken
+        # symbolically (sympy: "Can't calculate derivative wrt 0")
+        raise InputError(f"parameter derivatives of outputs (ride sensitivities, tune) need "
+                         f"the symbolic outputs of a vertical model; {model.name} is planar "
+                         "(its joint functions are numeric): vary its parameters with "
+                         "motovert study")
     wrt = tuple(model.schema if wrt is None else wrt)
     unknown = [p for p in wrt if p not in model.schema]
     if unknown:
