@@ -240,6 +240,6 @@ def test_docstring_examples():
 
 @pytest.mark.parametrize("name", [m for m in MODELS if m not in VERTICAL])
 def test_a_planar_model_is_refused_by_name(name):
-    with pytest.raises(InputError, match=f"{name} is a planar mechanism, whose rows are "
-                                         "numeric only"):
+    with pytest.raises(InputError, match=rf"{name} is planar \(its joint functions are "
+                                         "numeric\\): vary its parameters with motovert study"):
         sensitivity(get_model(name))

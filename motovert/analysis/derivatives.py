@@ -69,26 +69,6 @@ def check_equilibrium_reference(model, numeric):
                          f"by {sag:.3g} m or rad from its reference configuration")
 
 
-def check_vertical(model):
-    """Refuse a planar model: its output rows are not symbolic expressions to differentiate.
-
-    The planar engine (swingarm, inclined fork) takes each output's rows by complex-step
-    differentiation of its exact kinematics, so there is no symbolic row for sympy to
-    differentiate by the parameters.
-
-    Raises
-    ------
-    InputError
-        Naming the model.
-    """
-    from motovert.graph import PlanarGraph
-
-    if isinstance(model.graph, PlanarGraph):
-        raise InputError(f"analytic sensitivities and tuning need a vertical model's symbolic "
-                         f"output rows; {model.name} is a planar mechanism, whose rows are "
-                         f"numeric only (use finite differences of modal_analysis or "
-                         f"ride_response)")
-
 
 def model_derivatives(model, values, outputs, wrt=None):
     """Matrices, output rows, static output values and wheelbase with their derivatives.
@@ -107,7 +87,6 @@ def model_derivatives(model, values, outputs, wrt=None):
     -------
     MatrixDerivatives
     """
-    check_vertical(model)
     outputs = tuple(outputs)
     if outputs and getattr(model.graph, "planar", False):
         # its outputs hold each joint's variable as an implemented (numeric) function of
