@@ -203,3 +203,14 @@ def test_python_dash_m_motovert_cli_runs():
     assert proc.stderr.splitlines() == [
         "motovert params: error: unknown quarter_car parameter set 'paper'; built-in sets: "
         "sport, mathworks (or give a .toml file)"]
+
+
+def test_python_dash_m_motovert_is_the_command():
+    import subprocess
+    import sys
+
+    for module in ("motovert", "motovert.cli"):
+        run = subprocess.run([sys.executable, "-m", module, "params"], capture_output=True,
+                             text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        assert "sport" in run.stdout

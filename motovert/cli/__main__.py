@@ -1,11 +1,5 @@
-"""``python -m motovert.cli``: the same as the ``motovert`` command."""
+"""``python -m motovert.cli``: the same as the ``motovert`` command (see motovert/__main__)."""
 
-import sys
+import runpy
 
-try:
-    from motovert.cli import console
-except KeyboardInterrupt:  # Ctrl-C while the package itself is imported
-    print("motovert: interrupted", file=sys.stderr)
-    sys.exit(130)
-
-console()
+runpy.run_module("motovert", run_name="__main__")
