@@ -279,3 +279,30 @@ def test_memory_guard_refuses_with_the_cap_and_estimates_from_above():
     estimate = simulation_memory(model, res.t.size)
     assert peak <= estimate <= 10 * peak
     assert math.isclose(estimate / res.t.size, simulation_memory(model, 1))
+
+
+@pytest.mark.parametrize("where", ["f", "solout"])
+def test_an_exception_inside_the_compiled_integrator_is_raised_not_dropped(where):
+    """scipy prints and drops what the Python callbacks of its Fortran solver raise (Ctrl-C
+    among it): run_compiled stops at the next step and raises it."""
+    import numpy as np
+
+    from motovert.simulate._integrate import run_compiled
+
+    calls = []
+
+    def f(t, y):
+        if where == "f" and t > 0.5:
+            raise KeyboardInterrupt
+        return -y
+
+    def solout(t, y):
+        calls.append(t)
+        if where == "solout" and t > 0.5:
+            raise KeyboardInterrupt
+        return 0
+
+    with pytest.raises(KeyboardInterrupt):
+        run_compiled(f, solout, 0.0, 10.0, np.ones(1), method="RK45", rtol=1e-8, atol=1e-10,
+                     max_step=0.01)
+    assert calls[-1] < 1.0  # it stopped at once, not at t = 10

@@ -16,6 +16,7 @@ Never a traceback.  Numeric warnings (``RuntimeWarning``: overflow, invalid valu
 errors on the command line; other warnings are printed as one line each.
 """
 
+import os
 import sys
 
 __all__ = ["main", "SUBCOMMANDS", "emit", "say"]
@@ -262,4 +263,14 @@ def console():
     except KeyboardInterrupt:  # between the import and main's own handler
         say("motovert: interrupted")
         status = EXIT_INTERRUPTED
+    if status == EXIT_INTERRUPTED:
+        # Ctrl-C means stop now: the interpreter's finalisation (a half-imported module's
+        # clean-up, a library's exit hook) can meet the interrupt again and end the process
+        # by the signal instead of with 130.  Nothing is left to write (outputs are atomic).
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(status)
     sys.exit(status)

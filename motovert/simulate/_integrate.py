@@ -88,12 +88,35 @@ def run_compiled(f, solout, t0, t1, y0, *, method, rtol, atol, max_step):
     step budget is 20 times the steps of ``max_step`` plus 1000, so only a step size that
     collapses exhausts it.  Returns the solver (``successful()``, ``get_return_code()``).
     """
+    # scipy calls f and solout from Fortran and prints, then drops, what they raise (a
+    # Ctrl-C among it): keep the first exception, stop at the next step, raise it here.
+    raised = []
+
+    def guarded_f(t, y):
+        try:
+            return f(t, y)
+        except BaseException as exc:  # noqa: B036 - re-raised below, after the solver
+            raised.append(exc)
+            return np.zeros_like(y)
+
+    def guarded_solout(t, y):
+        if raised:
+            return -1
+        try:
+            return solout(t, y)
+        except BaseException as exc:  # noqa: B036 - re-raised below, after the solver
+            raised.append(exc)
+            return -1
+
     steps = int((t1 - t0) / max_step) + 1
-    solver = ode(f).set_integrator(FAST_METHODS[method], rtol=rtol, atol=atol,
-                                   max_step=max_step, nsteps=min(2**31 - 1, 20 * steps + 1000))
-    solver.set_solout(solout)
+    solver = ode(guarded_f).set_integrator(FAST_METHODS[method], rtol=rtol, atol=atol,
+                                           max_step=max_step,
+                                           nsteps=min(2**31 - 1, 20 * steps + 1000))
+    solver.set_solout(guarded_solout)
     solver.set_initial_value(np.asarray(y0, dtype=float), t0)
     solver.integrate(t1)
+    if raised:
+        raise raised[0]
     return solver
 
 
