@@ -33,7 +33,8 @@ LAYERS = [
                   "motovert.active", "motovert.study", "motovert.frequency", "motovert.ride",
                   "motovert._ride_results", "motovert.comfort",
                   "motovert.suspension.equivalent"]),
-    ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert"]),
+    ("presentation", ["motovert.plotting", "motovert.report", "motovert.cli", "motovert",
+                      "motovert.__main__"]),
 ]
 
 #: The permitted upward edge: (from layer, to module prefix), as a lazy import only.
