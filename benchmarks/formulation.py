@@ -109,6 +109,29 @@ def motovert_motorcycle():
 # --------------------------------------------------------------------------------------------
 
 
+def _linearise(eom, groups, preloads):
+    """The static preloads and the Jacobians of ``eom`` at the reference state.
+
+    ``groups`` are (accelerations, velocities, road rates, coordinates, roads, forces),
+    each replaced by a plain symbol (top-down, so derivatives go before their functions);
+    the preloads solve the static equations; M, C, K and the input maps are the Jacobians
+    at zero.
+    """
+    plain = [[sp.Dummy() for _ in g] for g in groups]
+    rule = {f: s for g, p in zip(groups, plain, strict=True) for f, s in zip(g, p, strict=True)}
+    expr = eom.xreplace(rule)
+    rest = {s: 0 for p in plain for s in p}
+    (solution,) = sp.linsolve(list(expr.xreplace(rest)), preloads)
+    expr = expr.xreplace(dict(zip(preloads, solution, strict=True)))
+    qdd, qd, rd, q0, r0, u0 = plain
+
+    def jac(cols, sign):
+        return (sign * expr.jacobian(cols)).xreplace(rest).applyfunc(sp.expand)
+
+    return {"M": jac(qdd, 1), "C": jac(qd, 1), "K": jac(q0, 1), "E_road": jac(r0, -1),
+            "E_road_vel": jac(rd, -1), "E_force": jac(u0, -1)}
+
+
 class _Lagrangian:
     """Particles, a potential (gravity, preloaded springs) and applied forces on points."""
 
@@ -157,21 +180,7 @@ class _Lagrangian:
         eom = lm.form_lagranges_equations()
         groups = [[f.diff(T, 2) for f in q], [f.diff(T) for f in q], [f.diff(T) for f in road],
                   list(q), list(road), list(force)]
-        plain = [[sp.Dummy() for _ in g] for g in groups]
-        rule = {f: s for g, p in zip(groups, plain, strict=True)
-                for f, s in zip(g, p, strict=True)}
-        expr = eom.xreplace(rule)  # top-down: derivatives go before their functions
-        rest = {s: 0 for p in plain for s in p}
-        static = list(expr.xreplace(rest))
-        (solution,) = sp.linsolve(static, self.preloads)
-        expr = expr.xreplace(dict(zip(self.preloads, solution, strict=True)))
-        qdd, qd, rd, q0, r0, u0 = plain
-
-        def jac(cols, sign):
-            return (sign * expr.jacobian(cols)).xreplace(rest).applyfunc(sp.expand)
-
-        return {"M": jac(qdd, 1), "C": jac(qd, 1), "K": jac(q0, 1), "E_road": jac(r0, -1),
-                "E_road_vel": jac(rd, -1), "E_force": jac(u0, -1)}
+        return _linearise(eom, groups, self.preloads)
 
 
 def mechanics_chain(n):
@@ -269,20 +278,7 @@ class _Kane:
         eom = -(fr + frstar)
         groups = [[u.diff(T) for u in self.u], list(self.u), [r.diff(T) for r in road],
                   list(self.q), list(road), list(force)]
-        plain = [[sp.Dummy() for _ in g] for g in groups]
-        rule = {f: s for g, p in zip(groups, plain, strict=True)
-                for f, s in zip(g, p, strict=True)}
-        expr = eom.xreplace(rule)  # top-down: derivatives go before their functions
-        rest = {s: 0 for p in plain for s in p}
-        (solution,) = sp.linsolve(list(expr.xreplace(rest)), self.preloads)
-        expr = expr.xreplace(dict(zip(self.preloads, solution, strict=True)))
-        qdd, qd, rd, q0, r0, u0 = plain
-
-        def jac(cols, sign):
-            return (sign * expr.jacobian(cols)).xreplace(rest).applyfunc(sp.expand)
-
-        return {"M": jac(qdd, 1), "C": jac(qd, 1), "K": jac(q0, 1), "E_road": jac(r0, -1),
-                "E_road_vel": jac(rd, -1), "E_force": jac(u0, -1)}
+        return _linearise(eom, groups, self.preloads)
 
 
 def kane_chain(n):
