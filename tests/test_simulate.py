@@ -636,3 +636,12 @@ def test_docstring_examples_run():
 def test_result_is_a_simulation_result(bump_result):
     assert isinstance(bump_result, SimulationResult)
     assert bump_result.output_names == get_model("motorcycle").output_names
+
+
+def test_sample_limit_message_is_short_at_absurd_steps():
+    # 2 s at 1e-302 s is ~2e302 samples: the message states it in three digits, not 300.
+    with pytest.raises(InputError, match=r"gives 2e\+302 samples, more than") as info:
+        time_grid(2.0, 1e-302)
+    assert len(str(info.value)) < 200
+    with pytest.raises(InputError, match="gives 20000001 samples"):
+        time_grid(2.0, 1e-7)

@@ -48,12 +48,17 @@ def time_grid(duration, dt):
     steps = duration / dt
     if steps + 1 > MAX_SAMPLES:
         raise InputError(f"duration T = {duration:g} s at dt = {dt:g} s gives "
-                         f"{math.floor(steps) + 1} samples, more than {MAX_SAMPLES}; "
+                         f"{_count(steps + 1)} samples, more than {MAX_SAMPLES}; "
                          "shorten T or enlarge dt")
     n = round(steps)
     if abs(n - steps) > 1e-9 * max(1.0, steps):
         n = math.floor(steps)
     return np.arange(n + 1) * dt
+
+
+def _count(samples):
+    """A sample count for a message: exact up to 10^9, then in three significant digits."""
+    return f"{math.floor(samples)}" if samples < 1e9 else f"{samples:.3g}"
 
 
 def fastest_mode(model, params=None):
