@@ -285,13 +285,20 @@ def characteristics(model, pset):
     ]
 
 
+#: Where the graph figure draws each node: a schematic of the bike (rear left, front right,
+#: ground below, frame points on top), spread so that no two nodes or labels overlap, not
+#: the true geometry (the shock's eyes, the pivot and the axles' frame points lie within
+#: centimetres of each other there).
+LAYOUT = {"Q": (1.0, -0.4), "Pr": (0.0, -0.05), "Pf": (2.0, -0.05), "C": (0.0, 0.3),
+          "B": (2.0, 0.3), "Cr": (0.0, 0.8), "Ff": (2.0, 0.7), "SG": (0.4, 0.15),
+          "S": (0.7, 0.4), "SB": (0.3, 0.55), "P": (0.85, 0.68), "A": (0.5, 1.0),
+          "E": (1.1, 1.0), "Ft": (1.7, 1.0)}
+
+
 def build():
     """Build the in-plane motorcycle (formulated once; use :func:`motovert.models.get_model`)."""
     return VehicleModel(
         "motorcycle_inplane", motorcycle_inplane_graph(), list(PRELOADS), SCHEMA, SETS,
         "sport", ["z_s", "theta", "z_uf", "z_ur"], inplane_outputs,
         wheelbase=sp.Symbol("p"), sketch=__doc__, characteristics=characteristics,
-        layout={"Q": (0.7, -0.3), "E": (0.7, 0.62), "Ff": (1.405, 0.295), "Ft": (1.28, 0.56),
-                "P": (0.568, 0.425), "A": (0.375, 0.68), "Cr": (0.0, 0.31),
-                "B": (1.45, 0.2), "S": (0.5, 0.42), "SG": (0.284, 0.37), "C": (0.0, 0.2),
-                "SB": (0.31, 0.47), "Pf": (1.405, 0.0), "Pr": (0.0, 0.0)})
+        layout=LAYOUT)

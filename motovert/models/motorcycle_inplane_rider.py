@@ -172,11 +172,7 @@ def build():
         "motorcycle_inplane_rider", motorcycle_inplane_rider_graph(), PRELOADS, SCHEMA, SETS,
         "sport", ["z_s", "theta", "z_uf", "z_ur", "z_r"], _outputs,
         wheelbase=sp.Symbol("p"), sketch=__doc__, characteristics=inplane.characteristics,
-        layout={"Q": (0.7, -0.3), "E": (0.75, 0.62), "Ff": (1.405, 0.295), "Ft": (1.28, 0.56),
-                "P": (0.568, 0.425), "A": (0.375, 0.68), "Cr": (0.0, 0.31),
-                "B": (1.45, 0.2), "S": (0.5, 0.42), "SG": (0.284, 0.37), "C": (0.0, 0.2),
-                "SB": (0.31, 0.47), "Pf": (1.405, 0.0), "Pr": (0.0, 0.0),
-                "St": (0.6, 0.62), "R": (0.6, 0.92)})
+        layout={**inplane.LAYOUT, "St": (1.35, 1.3), "R": (1.5, 1.6)})
     #: Output weighted for ride comfort (ISO 2631-1): the rider on the seat.
     model.comfort_point = "acc_r"
     return model

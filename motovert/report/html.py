@@ -6,14 +6,33 @@ Everything here is offline: figures are embedded PNGs, maths is presentation Mat
 
 import html
 import math
+import re
 
-__all__ = ["escape", "eng", "probability", "Column", "table", "figure", "page", "pre",
+__all__ = ["escape", "prose", "eng", "probability", "Column", "table", "figure", "page", "pre",
            "sketch", "math_block", "note"]
 
 
 def escape(text):
     """HTML-escape ``text``."""
     return html.escape(str(text), quote=True)
+
+
+# reStructuredText inline markup of docstrings: a role (:mod:`x`, :func:`~a.b`), literal
+# ``x``, emphasis *x*.  Roles and literals become <code>, emphasis <em>.
+_RST_ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`]+)`")
+_RST_LITERAL = re.compile(r"``([^`]+)``")
+_RST_EMPHASIS = re.compile(r"(?<![\w*])\*([^*\s][^*]*?)\*(?![\w*])")
+
+
+def prose(text):
+    """HTML of a docstring paragraph: escaped, with its reST inline markup rendered.
+
+    ``:mod:`motovert.graph``` and ````x```` become ``<code>`` and ``*x*`` becomes ``<em>``,
+    so no raw markup reaches the page.
+    """
+    out = _RST_ROLE.sub(r"<code>\1</code>", escape(text))
+    out = _RST_LITERAL.sub(r"<code>\1</code>", out)
+    return _RST_EMPHASIS.sub(r"<em>\1</em>", out)
 
 
 _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075"

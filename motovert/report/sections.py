@@ -10,10 +10,20 @@ appending one tuple to the list.
 import textwrap
 from dataclasses import dataclass, field
 
+import numpy as np
 import sympy as sp
 
 from motovert._defaults import DEFAULT_BUMP, DEFAULT_SPEED_M_S
-from motovert.report.html import Column, escape, figure, math_block, note, sketch, table
+from motovert.report.html import (
+    Column,
+    escape,
+    figure,
+    math_block,
+    note,
+    prose,
+    sketch,
+    table,
+)
 from motovert.report.maths import equation_rows, matrix_equation, to_mathml
 
 __all__ = ["Context", "SECTIONS", "edge_names"]
@@ -155,10 +165,10 @@ def graph(ctx):
     drawing = textwrap.dedent(drawing)
     intro = text.split("::", 1)[0].strip() if "::" in text else ""
     if intro:
-        html += f"<p>{escape(intro)}</p>"
+        html += f"<p>{prose(intro)}</p>"
     html += sketch(drawing, f"sketch of {model.name}: edges, nodes and parameters")
     if rest.strip():
-        html += "".join(f"<p>{escape(p.strip())}</p>" for p in rest.split("\n\n") if p.strip())
+        html += "".join(f"<p>{prose(p.strip())}</p>" for p in rest.split("\n\n") if p.strip())
     names = edge_names(model, ctx.params)
     branches = set(tree.branch_names)
     rows = [(e.name, names[e.name], e.kind.replace("_", " "), f"{e.tail} \u2192 {e.head}",
@@ -218,13 +228,50 @@ def equations(ctx):
         if mat.shape[1] == 0:
             continue
         if planar:
-            mat = sp.Matrix(getattr(num, key)).applyfunc(lambda x: sp.Float(x, 6))
+            values = without_roundoff(getattr(num, key), np.diag(num.M),
+                                      square=key in ("M", "C", "K"))
+            mat = sp.Matrix(values).applyfunc(lambda x: sp.Float(x, 6))
         name = (f"<msub><mi>{sym[0]}</mi><mi>{sym[2:]}</mi></msub>" if "_" in sym
                 else f"<mi>{sym}</mi>")
         html += math_block(matrix_equation(name, mat), f"matrix {key}")
     html += note("The LaTeX source of these equations: motovert equations --latex.")
     return html, {"coordinates": m.coordinates,
                   "M": str(lin.M), "C": str(lin.C), "K": str(lin.K)}
+
+
+#: Relative size below which an evaluated matrix entry is floating-point round-off.
+ROUNDOFF = 1e-12
+
+
+def without_roundoff(values, inertia, *, square):
+    """A numerically evaluated matrix with its round-off entries set to 0.
+
+    The in-plane matrices are evaluated through the trigonometry of the geometry, so an
+    entry that is exactly 0 (the rear tyre's road input on the pitch row) comes out as
+    ~1e-16 of the matrix's scale.  Entries are compared in mass-normalised form,
+    A_ij / sqrt(M_ii M_jj) for M, C and K and E_ij / sqrt(M_ii) for the input maps (whose
+    columns share one unit), which has one unit across the matrix whatever mixes of
+    translations and rotations the coordinates are; an entry below :data:`ROUNDOFF` of the
+    largest such value is set to 0.  Why 1e-12: the evaluation sums a few tens of terms,
+    so its round-off is below ~1e-14 of the scale, and a true entry of 1e-12 of the
+    largest coupling changes none of the six digits shown of any response.
+
+    Parameters
+    ----------
+    values : (n, m) array_like
+    inertia : (n,) array_like
+        The diagonal of the mass matrix [kg or kg m^2], all > 0.
+    square : bool
+        ``values`` is M, C or K (columns scaled like rows), not an input map.
+    """
+    values = np.array(values, dtype=float)
+    scale = 1.0 / np.sqrt(np.asarray(inertia, dtype=float))
+    size = np.abs(values) * scale[:, None]
+    if square:
+        size = size * scale[None, :]
+    if size.size and size.max() > 0:
+        values[size < ROUNDOFF * size.max()] = 0.0
+    return values
 
 
 def modes(ctx):
