@@ -57,3 +57,15 @@ def test_inplane_graph_figure_nodes_are_apart(name):
     assert set(model.layout) == set(model.graph.nodes)
     for (a, pa), (b, pb) in itertools.combinations(model.layout.items(), 2):
         assert np.hypot(pa[0] - pb[0], pa[1] - pb[1]) >= 0.15, (a, b)
+
+
+@pytest.mark.parametrize("speed", [1e-9, 1e300])
+def test_a_speed_the_bump_run_cannot_hold_is_refused_before_any_work(speed):
+    from motovert.errors import InputError
+    from motovert.models import get_model
+    from motovert.report.sections import Context
+
+    model = get_model("quarter_car")
+    with pytest.raises(InputError, match=r"forward speed V = .* m/s is out of the report's "
+                                         r"range: the bump run would not fit \(duration T"):
+        Context(model, model.params(), speed=speed)

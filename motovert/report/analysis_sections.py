@@ -120,21 +120,18 @@ def _intervals(lift):
 
 
 def bump(ctx):
-    from motovert.profiles import CosineBump
     from motovert.simulate import simulate
 
-    road = CosineBump(ctx.bump_height, ctx.bump_length, x0=DEFAULT_BUMP.x0_m)
-    wheelbase = ctx.model.wheelbase_value(ctx.params) or 0.0
-    duration = (DEFAULT_BUMP.x0_m + ctx.bump_length + wheelbase) / ctx.speed + 1.5
+    road, duration, dt = ctx.bump_run()
     # The nonlinear run's accuracy is RK45's error control (rtol 1e-6); its largest step
     # is a tenth of the bump's passage time L/V (2.5 ms at the default 0.5 m, 20 m/s), so
     # the solver cannot step over the bump, instead of the output step dt (1 ms), which
     # made it 4x slower for the same peaks to 1e-6 (tests/test_report.py checks this).
     max_step = min(0.1 * ctx.bump_length / ctx.speed, 5e-3)
     runs = {"linear": simulate(ctx.model, ctx.params, road=road, speed=ctx.speed,
-                               duration=duration, dt=1e-3),
+                               duration=duration, dt=dt),
             "nonlinear": simulate(ctx.model, ctx.params, road=road, speed=ctx.speed,
-                                  duration=duration, dt=1e-3, nonlinear=True,
+                                  duration=duration, dt=dt, nonlinear=True,
                                   max_step=max_step)}
     html = (f"<p>Cosine bump h = {ctx.bump_height * 1e3:g} mm, L = {ctx.bump_length:g} m, "
             f"starting {DEFAULT_BUMP.x0_m:g} m ahead of the front wheel, at V = "

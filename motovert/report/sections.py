@@ -64,6 +64,28 @@ class Context:
             from motovert.comfort import check_comfort_output
 
             check_comfort_output(self.model, self.comfort_output)
+        self._check_bump_grid()
+
+    def bump_run(self):
+        """The bump section's road, duration [s] and output step [s]."""
+        from motovert.profiles import CosineBump
+
+        road = CosineBump(self.bump_height, self.bump_length, x0=DEFAULT_BUMP.x0_m)
+        wheelbase = self.model.wheelbase_value(self.params) or 0.0
+        duration = (DEFAULT_BUMP.x0_m + self.bump_length + wheelbase) / self.speed + 1.5
+        return road, duration, 1e-3
+
+    def _check_bump_grid(self):
+        """Refuse, before any work, a speed or bump whose run would not fit in memory."""
+        from motovert.errors import InputError
+        from motovert.simulate import road_time_step, time_grid
+
+        road, duration, dt = self.bump_run()
+        try:
+            time_grid(duration, min(dt, road_time_step(road, self.speed)[0]))
+        except InputError as exc:
+            raise InputError(f"forward speed V = {self.speed:g} m/s is out of the report's "
+                             f"range: the bump run would not fit ({exc})") from None
 
     @property
     def comfort_class(self):
