@@ -33,8 +33,10 @@ from motovert.profiles import Samples
 from motovert.ride import ride_response
 
 S = sp.Symbol
-#: Created by every injection string below if it ever ran as Python.
-SENTINEL = Path(tempfile.gettempdir()) / f"motovert-pwned-{os.getpid()}"
+#: Created by every injection string below if it ever ran as Python.  Named by the user,
+#: not the process, so that the test ids (which contain it) are the same in every
+#: pytest-xdist worker.
+SENTINEL = Path(tempfile.gettempdir()) / f"motovert-pwned-{os.getuid()}"
 TOUCH = f"__import__('pathlib').Path('{SENTINEL}').touch()"
 
 

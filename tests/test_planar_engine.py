@@ -358,3 +358,37 @@ def test_user_guide_trailing_arm_equals_the_reference():
     ref = trailing_arm_numeric(EXAMPLE)
     for key in ("M", "C", "K", "E_road", "E_road_vel", "E_force"):
         assert np.max(np.abs(getattr(num, key) - ref[key])) <= 1e-10 * np.max(np.abs(ref[key]))
+
+
+def test_a_body_on_a_pin_has_its_exact_accelerations(trailing_arm):
+    """``acc_s``/``acc_theta`` of the body on the swingarm pin (the graph file's default
+    body ``Ma``) are the second time derivatives of its centre's height and of the pin's
+    rotation along a nonlinear bump run, checked independently of the implicit-function
+    rule they are built by: central second differences of the simulated signals.  Their
+    error is h^2/12 times the fourth derivative plus the integrator's: measured 4.7e-3 of
+    the peak at h = 0.4 ms and 1.1e-3 at 0.2 ms, so the residual falls as h^2 (a wrong
+    acceleration would leave a residual that does not shrink); tolerances 2e-3 at 0.2 ms
+    and a fall of more than 3x."""
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    assert "'Ma'" in trailing_arm.outputs["acc_s"].description
+    errors = {}
+    for dt in (4e-4, 2e-4):
+        run = simulate(trailing_arm, "example", road=CosineBump(0.03, 0.5), speed=10.0,
+                       duration=0.3, dt=dt, nonlinear=True)
+        for acc, position in (("acc_s", "height_SG"), ("acc_theta", "across_Jp")):
+            x, a = np.asarray(run.outputs[position]), np.asarray(run.outputs[acc])
+            second = (x[2:] - 2 * x[1:-1] + x[:-2]) / dt**2
+            errors[acc, dt] = np.max(np.abs(second - a[1:-1])) / np.max(np.abs(a))
+    for acc in ("acc_s", "acc_theta"):
+        assert errors[acc, 2e-4] < 2e-3, errors
+        assert errors[acc, 4e-4] > 3 * errors[acc, 2e-4], errors
+
+
+def test_a_body_on_a_pin_rides(trailing_arm):
+    # failed before: its acc_s held derivatives of the closed forms no printer could write
+    from motovert.ride import ride_response
+
+    ride = ride_response(trailing_arm, "example", road_class="C", speed=15.0)
+    assert np.isfinite(ride.rms["acc_s"]) and ride.rms["acc_s"] > 0

@@ -10,7 +10,7 @@ differentiation in time): ``m' = dm/dq q' + dm/dr r'`` and, for the inertias,
 
 import sympy as sp
 
-__all__ = ["planar_outputs", "planar_equations"]
+__all__ = ["planar_outputs", "planar_equations", "node_accelerations"]
 
 
 def _to_q(structure):
@@ -128,3 +128,36 @@ def planar_equations(structure, signals, kinematics):
         if name in structure.branch_names:
             terminal[name] = sp.Eq(sp.Symbol(f"x_{name}"), x, evaluate=False)
     return {"residuals": sp.Matrix(n, 1, residual), "terminal_equations": terminal}
+
+
+def node_accelerations(structure, signals, node):
+    """The exact vertical and angular accelerations of a node, in plain signal symbols.
+
+    ``(z'', theta'')`` [m/s^2, rad/s^2] of ``node`` by the implicit-function rule of the
+    measures (gradient ``T^T dm/dp`` and Hessian ``T^T (d2m/dp2 - sum_k m_q_k
+    d2phi_k/dp2) T`` in the coordinates), so nothing is differentiated through the closed
+    forms ``p = psi(q)``: ``m'' = dm/dq q'' + q'^T d2m/dq2 q'``.  The node must move with
+    the joints alone (a body's centre), not with a road input.
+    """
+    from motovert.errors import GraphError
+    from motovert.graph.planar_formulation import _full, _hessian
+
+    kin, p = structure.kin, structure.p
+    T, phi_hessians = _jacobian_maps(structure)
+    qd, qdd = sp.Matrix(signals.qd), signals.qdd
+    out = []
+    for expr in (kin.position[node][1], kin.angle[node]):
+        expr = sp.sympify(expr)
+        if expr.free_symbols & set(structure.road):
+            raise GraphError(f"node {node!r} moves with a road input: its acceleration "
+                             "needs the road's, which is not a signal")
+        grad_p, upper = _hessian(expr, p)
+        grad = list(T.T * sp.Matrix(grad_p)) if structure.n else []
+        H = sp.Matrix(_full(upper)) if structure.n else sp.zeros(0, 0)
+        for j, h in phi_hessians:
+            if grad[j] != 0:
+                H -= grad[j] * h
+        H = T.T * H * T
+        acc = sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)]) + (qd.T * H * qd)[0, 0]
+        out.append(acc.xreplace(structure.to_q).xreplace(structure.back))
+    return tuple(out)

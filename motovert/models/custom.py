@@ -54,7 +54,7 @@ import sympy as sp
 
 from motovert.errors import GraphError, InputError, ParameterError
 from motovert.graph import Body, LinearGraph, Mass, MotionDriver, RigidArm, Tire
-from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel, acceleration_of
+from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["model_from_graph", "load_model", "FIELD_UNITS"]
@@ -380,12 +380,17 @@ def _planar_edge_outputs(eom, edge):
 
 def _planar_body_outputs(model, chosen):
     """``acc_s`` and (for a rigid body) ``acc_theta`` of a planar body's centre node."""
+    from motovert.graph.planar_equations import node_accelerations
+
     eom = model.eom
-    out = [Output("acc_s", acceleration_of(eom.height[chosen.head], eom.signals), "m/s^2",
+    # by the implicit-function rule: a body on a pin or slider moves through the closed forms
+    # of its joint variables, which sympy cannot differentiate (nor print their derivatives)
+    acc_z, acc_theta = node_accelerations(eom.structure, eom.signals, chosen.head)
+    out = [Output("acc_s", acc_z, "m/s^2",
                   f"vertical acceleration of the body {chosen.name!r} at its centre")]
     if getattr(chosen, "I", None) is not None:
-        out.append(Output("acc_theta", acceleration_of(eom.angle[chosen.head], eom.signals),
-                          "rad/s^2", f"pitch acceleration of the body {chosen.name!r}"))
+        out.append(Output("acc_theta", acc_theta, "rad/s^2",
+                          f"pitch acceleration of the body {chosen.name!r}"))
     return out
 
 
