@@ -68,4 +68,4 @@ def test_a_speed_the_bump_run_cannot_hold_is_refused_before_any_work(speed):
     model = get_model("quarter_car")
     with pytest.raises(InputError, match=r"forward speed V = .* m/s is out of the report's "
                                          r"range: the bump run would not fit \(duration T"):
-        Context(model, model.params(), speed=speed)
+        Context(model, model.params(), speed=speed).check_bump_grid()

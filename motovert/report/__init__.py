@@ -41,6 +41,7 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
 
     model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
+    ctx.check_bump_grid()
     rendered, data = [], {}
     with parallel_figures() as figures:  # figures drawn on the other cores meanwhile
         for i, (anchor, heading, build) in enumerate(SECTIONS):
@@ -83,7 +84,8 @@ def write_report(out_dir="report", model="motorcycle", params=None, *, force=Fal
     from motovert.models import as_model
 
     model = as_model(model)
-    Context(model=model, params=model.params(params), **settings)  # validate settings first
+    # validate the settings first
+    Context(model=model, params=model.params(params), **settings).check_bump_grid()
     html, data = build_report(model, params, progress=progress, **settings)
     paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},
                           force=force)

@@ -64,7 +64,6 @@ class Context:
             from motovert.comfort import check_comfort_output
 
             check_comfort_output(self.model, self.comfort_output)
-        self._check_bump_grid()
 
     def bump_run(self):
         """The bump section's road, duration [s] and output step [s]."""
@@ -75,7 +74,7 @@ class Context:
         duration = (DEFAULT_BUMP.x0_m + self.bump_length + wheelbase) / self.speed + 1.5
         return road, duration, 1e-3
 
-    def _check_bump_grid(self):
+    def check_bump_grid(self):
         """Refuse, before any work, a speed or bump whose run would not fit in memory."""
         from motovert.errors import InputError
         from motovert.simulate import road_time_step, time_grid
