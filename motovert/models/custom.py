@@ -57,7 +57,7 @@ from motovert.graph import Body, LinearGraph, Mass, MotionDriver, RigidArm, Tire
 from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel, acceleration_of
 from motovert.models.parameters import Schema, Spec
 
-__all__ = ["model_from_graph", "load_model", "FIELD_UNITS"]
+__all__ = ["model_from_graph", "load_model", "hardware_corners", "FIELD_UNITS"]
 
 #: Element field -> (what it is, unit, valid range) for the parameters found in it.
 FIELD_UNITS = {
@@ -264,7 +264,43 @@ def _schema(name, graph, preload_names, overrides):
     specs = {}
     for key in order:
         specs[key] = _spec(name, key, found.get(key, []), overrides.get(key, {}))
-    return Schema(name, specs)
+    return Schema(name, specs, corners=hardware_corners(graph, specs))
+
+
+def hardware_corners(graph, keys):
+    """The suspensions of a graph that may carry hardware (damper and spring curves, bump
+    stops: :mod:`motovert.suspension`), ``{corner: (spring key, damper key)}``.
+
+    They are the suspensions the active-suspension analyses read off the graph: each
+    spring-damper with an actuator in parallel (a force driver with an ``input`` on the
+    same two nodes; on a planar graph a ``line_force``, so that the curves act along the
+    element's own line), whose ``k`` and ``c`` are single parameters of ``keys``.  A
+    corner is named by its actuator's input without a leading ``force_``
+    (``force_front -> front``, ``force_seat -> seat``); the lone input ``force`` of a
+    one-suspension model answers to ``front`` and ``rear``, as on the quarter car.  The
+    curves' compression is minus the spring-damper's across variable (tail the wheel
+    side, head the body side).
+    """
+    from motovert.graph import ForceDriver, LineForce, SpringDamper
+
+    def single(value):
+        return isinstance(sp.sympify(value), sp.Symbol) and str(value) in keys
+
+    out = {}
+    for driver in graph.edges:
+        if not (isinstance(driver, ForceDriver) and driver.input) or (
+                graph.planar and not isinstance(driver, LineForce)):
+            continue
+        ends = {driver.tail, driver.head}
+        element = next((e for e in graph.edges if isinstance(e, SpringDamper)
+                        and e.kind == "spring_damper" and {e.tail, e.head} == ends), None)
+        if element is None or not (single(element.k) and single(element.c)):
+            continue
+        pair, name = (str(element.k), str(element.c)), driver.input
+        names = (["front", "rear"] if name == "force"
+                 else [name[len("force_"):] if name.startswith("force_") else name])
+        out.update(dict.fromkeys(names, pair))
+    return out
 
 
 def _spec(model, key, uses, override):

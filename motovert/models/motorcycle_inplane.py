@@ -105,7 +105,9 @@ SCHEMA = Schema("motorcycle_inplane", {
     "c_tf": Spec("front tyre damping", "N s/m", "nonnegative", 0.0),
     "k_tr": Spec("rear tyre vertical stiffness", "N/m"),
     "c_tr": Spec("rear tyre damping", "N s/m", "nonnegative", 0.0),
-}, check=_check_geometry)
+}, corners={"front": ("k_sf", "c_sf"), "rear": ("k_sr", "c_sr")}, check=_check_geometry)
+# the hardware of a corner acts along the element's own line: the fork's axis, the shock's
+# eye-to-eye line (its curves in the extension rate and compression along that line)
 
 SPORT_NOTES = """\
 Geometry of a current 1000 cc sports bike in the static ride position with its rider

@@ -56,7 +56,7 @@ SCHEMA = Schema("motorcycle_inplane_rider", {
     "c_r": Spec("seat-rider vertical damping", "N s/m", "nonnegative"),
     "l_r": Spec("distance of the seat point behind the frame's centre of mass, on its "
                 "horizontal line", "m", "nonnegative"),
-})
+}, corners={**inplane.SCHEMA.corners, "seat": ("k_r", "c_r")})
 
 #: Static preloads [N]: fork, shock, front tyre, rear tyre and the seat (compression positive).
 PRELOADS = [*inplane.PRELOADS, sp.Symbol("F_seat")]

@@ -17,6 +17,7 @@ in contact, and the contact intervals are read off the events' crossings.
 
 import numpy as np
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from motovert.graph.linear import lambdify_array
 from motovert.suspension.hardware import corner_edges
@@ -43,8 +44,8 @@ class CornerForces:
         s = model.eom.signals
         q, qd, r, rd = list(s.q), list(s.qd), list(s.road), list(s.road_vel)
         across = [sp.sympify(model.eom.across[e]) for e in self.edges]
-        rates = [sum(sp.diff(x, a) * b for a, b in zip([*q, *r], [*qd, *rd], strict=True))
-                 for x in across]
+        rates = [_rate(model, edges[n], x, [*q, *r], [*qd, *rd])
+                 for n, x in zip(self.names, across, strict=True)]
         subs = {sp.Symbol(k): v for k, v in values.items() if np.ndim(v) == 0}
         across = [x.xreplace(subs) for x in across]
         rates = [x.xreplace(subs) for x in rates]
@@ -117,6 +118,16 @@ class CornerForces:
 
                 out.append((j, side, g))
         return out
+
+
+def _rate(model, edge, x, positions, velocities):
+    """The rate x' of an edge's extension x: by the chain rule in the coordinates and road
+    heights; a planar graph's measured joint variables enter x as implemented functions of
+    q (the closed form, whose derivative sympy cannot print), so there it is read off the
+    edge's terminal equation ``through = F0 - k x - c x'`` (the factor of its ``c``)."""
+    if not x.atoms(AppliedUndef):
+        return sum(sp.diff(x, a) * b for a, b in zip(positions, velocities, strict=True))
+    return -sp.diff(sp.sympify(model.eom.through[edge.name]), edge.c)
 
 
 def contact_intervals(forces, events, crossings, start_state, t, stop_force):

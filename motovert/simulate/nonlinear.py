@@ -30,7 +30,7 @@ from scipy.integrate import solve_ivp
 
 from motovert._validate import check_choice, check_positive
 from motovert.errors import ConvergenceError, InputError
-from motovert.graph import formulate
+from motovert.graph import LineForce, LineSpringDamper, formulate
 from motovert.graph.linear import lambdify_array
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
 from motovert.simulate._events import integrate_events
@@ -83,7 +83,10 @@ def _tyre_graph(model, symbols):
     g0 = model.graph
     graph = type(g0)(g0.ground, nodes=g0.nodes[1:], name=f"{g0.name}_tyres_as_forces")
     for edge in g0.edges:
-        if edge.name in symbols:  # the graph's own kind of force driver (vertical, planar)
+        if isinstance(edge, LineSpringDamper) and edge.name in symbols:
+            # a fork or shock of the planar engine: its force acts along its own line
+            graph.add(LineForce(edge.name, edge.tail, edge.head, input=symbols[edge.name]))
+        elif edge.name in symbols:  # the graph's own kind of force driver (vertical, planar)
             graph.add(g0.tyre_as_force(edge, symbols[edge.name]))
         else:
             graph.add(edge)
@@ -133,12 +136,14 @@ def nonlinear_system(model, corners=()):
     # Outputs: a tyre's load is its (clipped) force F_i, a hardware suspension's force its
     # H_j, everything else as the model says.
     out_exprs = []
+    small = [sp.count_ops(load) < 400 for load in through]
     for o in model.outputs.values():
         expr = sp.sympify(o.expr)
-        for load, f in zip(through, F, strict=True):
+        for load, f, small_load in zip(through, F, small, strict=True):
             # equal loads are equal trees; expand only small ones (expanding a planar
             # model's exact output through its closed-form joint variables explodes)
-            if expr == load or (sp.count_ops(expr) < 400 and sp.expand(expr - load) == 0):
+            if expr == load or (small_load and sp.count_ops(expr) < 400
+                                and sp.expand(expr - load) == 0):
                 expr = f
                 break
         out_exprs.append(expr)
