@@ -1,0 +1,174 @@
+"""Suspension hardware on the in-plane bike against its equations written out independently.
+
+The reference is the hand-written Lagrangian of ``references.inplane`` (an independent
+derivation of the mechanism from the issue's text: positions with explicit rotations,
+energies by hand) in its minimal coordinates (z_s, theta, s, beta), with the fork and the
+shock taken out of the energies (k = c = preload = 0) and put back as the total forces
+``H`` of their hardware, pushing the ends apart along their lines: the fork's at its
+extension s, the shock's at its eye-to-eye extension L - L_0, through the virtual work
+``W = H_f s + H_r (L - L_0)`` the reference already writes for the actuators::
+
+    H = F0 + S(-x) + B(-x) - D(x')
+
+(F0 the static preload of ``inplane_numeric``'s statics, S the spring, B the stop, D the
+damper, x the extension).  Lagrange's equations are formed here by sympy and integrated
+by ``solve_ivp`` (DOP853, rtol 1e-9) with its own events at the stop contacts.  motovert
+formulates the bike from its planar graph, cuts the fork and the shock out as line forces
+and integrates with its compiled Dormand-Prince code, restarting at each contact (rtol
+1e-8): they agree to 1e-5 of the motion and 1e-6 s on the contact times, as the vertical
+models' tests (tests/test_suspension_simulation.py) argue.
+"""
+
+import bisect
+from functools import lru_cache
+
+import numpy as np
+import pytest
+import sympy as sp
+from references.inplane import SPORT, hand_energies, inplane_numeric
+from references.planar import G_SYM, G_VALUE
+from scipy.integrate import solve_ivp
+
+from motovert.models import get_model
+from motovert.models.parameters import ParameterSet
+from motovert.profiles import CosineBump
+from motovert.simulate import simulate_nonlinear
+
+DAMPER_V = [-2.0, -0.5, -0.1, 0.0, 0.1, 0.5, 2.0]
+DAMPER_F = [-900.0, -500.0, -180.0, 0.0, 450.0, 1400.0, 2600.0]
+# a progressive shock spring about the sport set's 134 N/mm at the static position
+SHOCK_D = [-0.02, 0.0, 0.01, 0.02, 0.04]
+SHOCK_F = [-2400.0, 0.0, 1340.0, 3000.0, 8000.0]
+FRONT_STOP, REAR_STOP = (0.012, 4e5), (0.008, 1.5e6)   # (clearance [m], k [N/m])
+
+HARDWARE = f"""
+[curves.damper_front]
+velocity = {DAMPER_V}
+force = {DAMPER_F}
+[bump_stops.front]
+clearance = {FRONT_STOP[0]}
+k = {FRONT_STOP[1]}
+[curves.spring_rear]
+deflection = {SHOCK_D}
+force = {SHOCK_F}
+[bump_stops.rear]
+clearance = {REAR_STOP[0]}
+k = {REAR_STOP[1]}
+"""
+
+
+def pl(xs, fs, v):
+    """Piecewise-linear interpolation, extrapolated linearly (written out here)."""
+    i = min(max(bisect.bisect_right(xs, v) - 1, 0), len(xs) - 2)
+    return fs[i] + (fs[i + 1] - fs[i]) / (xs[i + 1] - xs[i]) * (v - xs[i])
+
+
+def stop(d, clearance, k):
+    return k * (d - clearance) if d > clearance else 0.0
+
+
+def sport_toml():
+    return "\n".join(f"{k} = {v!r}" for k, v in SPORT.items())
+
+
+@lru_cache(maxsize=1)
+def reference_equations():
+    """``M(q)``, the right-hand side of Lagrange's equations without the fork and shock
+    forces, and the shock's extension and gradient, in q = (z_s, theta, s, beta)."""
+    q = sp.symbols("z_s theta s beta")
+    qd = sp.symbols("z_s_dot theta_dot s_dot beta_dot")
+    road, road_vel = sp.symbols("road_front road_rear"), sp.symbols("road_front_dot road_rear_dot")
+    force = sp.symbols("H_f H_r")
+    geo, T, V, R, W = hand_energies(q, qd, road, road_vel, force)
+    pre = inplane_numeric(SPORT)["preloads"]
+    values = {sp.Symbol(k): v for k, v in SPORT.items()}
+    values.update({sp.Symbol(k): 0.0 for k in ("k_sf", "c_sf", "k_sr", "c_sr", "P_sf", "P_sr")})
+    values.update({sp.Symbol("P_tf"): pre["P_tf"], sp.Symbol("P_tr"): pre["P_tr"],
+                   G_SYM: G_VALUE})
+    # the reference keeps the swingarm length pivot-to-axle as a placeholder (a Dummy)
+    arm = float(np.hypot(SPORT["x_P"], SPORT["R_r"] - SPORT["z_P"]))
+    exprs = [sp.sympify(x) for x in (T, V, R, W, geo["shock_extension"])]
+    values.update({d: arm for x in exprs for d in x.atoms(sp.Dummy)})
+    T, V, R, W, ext = (x.xreplace(values) for x in exprs)
+    momentum = [sp.diff(T, v) for v in qd]
+    M = sp.Matrix(4, 4, lambda i, j: sp.diff(momentum[i], qd[j]))
+    # M q'' = dT/dq - dV/dq - dR/dq' + dW/dq - (d momentum / dq) q'
+    rhs = [sp.diff(T, x) - sp.diff(V, x) - sp.diff(R, v) + sp.diff(W, x)
+           - sum(sp.diff(momentum[i], y) * w for y, w in zip(q, qd, strict=True))
+           for i, (x, v) in enumerate(zip(q, qd, strict=True))]
+    grad = [sp.diff(ext, x) for x in q]
+    args = [q, qd, road, road_vel, force]
+    return (sp.lambdify([q], M, "numpy", cse=True), sp.lambdify(args, rhs, "math", cse=True),
+            sp.lambdify([q], [ext, *grad], "math", cse=True), pre)
+
+
+def inplane_reference(road_at, t_end, t_eval):
+    """The reference run; ``road_at(t)`` gives the road heights and rates under the axles."""
+    mass, rhs_fn, shock, pre = reference_equations()
+
+    def forces(y):
+        q, qd = list(y[:4]), list(y[4:])
+        ext, *grad = shock(q)
+        rate = sum(g * v for g, v in zip(grad, qd, strict=True))
+        H_f = (pre["P_sf"] - SPORT["k_sf"] * q[2] + stop(-q[2], *FRONT_STOP)
+               - pl(DAMPER_V, DAMPER_F, qd[2]))
+        H_r = (pre["P_sr"] + pl(SHOCK_D, SHOCK_F, -ext) + stop(-ext, *REAR_STOP)
+               - SPORT["c_sr"] * rate)
+        return H_f, H_r, ext
+
+    def rhs(t, y):
+        H_f, H_r, _ = forces(y)
+        r, rd = road_at(t)
+        f = rhs_fn(list(y[:4]), list(y[4:]), list(r), list(rd), [H_f, H_r])
+        return [*y[4:], *np.linalg.solve(mass(list(y[:4])), f)]
+
+    def front_event(t, y):
+        return -y[2] - FRONT_STOP[0]
+
+    def rear_event(t, y):
+        return -forces(y)[2] - REAR_STOP[0]
+
+    sol = solve_ivp(rhs, (0.0, t_end), np.zeros(8), method="DOP853", rtol=1e-9, atol=1e-13,
+                    t_eval=t_eval, events=[front_event, rear_event], max_step=1e-3)
+    assert sol.status == 0
+    travel_rear = np.array([shock(list(y[:4]))[0] for y in sol.y.T])
+    return sol, travel_rear
+
+
+def _pairs(times):
+    times = list(times)
+    return [(times[i], times[i + 1]) for i in range(0, len(times) - 1, 2)]
+
+
+def test_inplane_bump_with_a_damper_curve_and_stops_matches_the_hand_written_lagrangian():
+    model = get_model("motorcycle_inplane")
+    pset = ParameterSet.from_toml(model.schema, sport_toml() + HARDWARE)
+    h, L, x0, V, p = 0.05, 0.5, 0.3, 10.0, SPORT["p"]
+
+    def bump(x):  # the (1 - cos) bump and its slope in closed form
+        x = x - x0
+        if not 0 <= x <= L:
+            return 0.0, 0.0
+        w = 2 * np.pi / L
+        return h / 2 * (1 - np.cos(w * x)), h / 2 * w * np.sin(w * x)
+
+    def road_at(t):  # (heights, rates) under the front and the rear axle
+        (hf, sf), (hr, sr) = bump(V * t), bump(V * t - p)
+        return (hf, hr), (V * sf, V * sr)
+
+    res = simulate_nonlinear(model, pset, road=CosineBump(h, L, x0=x0), speed=V,
+                             duration=0.45, dt=1e-3, rtol=1e-8, atol=1e-12, unilateral=False)
+    sol, travel_rear = inplane_reference(road_at, float(res.t[-1]), res.t)
+    # frame heave and pitch are coordinates of both; the fork's extension is the
+    # reference's s, the shock's its L - L_0 (1e-5 of the motion: see the module doc)
+    pairs = [("z_s", sol.y[0]), ("theta", sol.y[1]), ("travel_front", sol.y[2]),
+             ("travel_rear", travel_rear)]
+    for name, want in pairs:
+        assert np.allclose(res[name], want, atol=1e-5 * np.abs(want).max()), name
+    for k, corner in enumerate(["front", "rear"]):
+        want = _pairs(sol.t_events[k])
+        assert want, f"the bump must reach the {corner} stop for this test to mean anything"
+        got = sorted((c["start"], c["end"]) for c in res.stop_contacts if c["corner"] == corner)
+        assert len(got) == len(want)
+        assert np.allclose(got, want, atol=1e-6)   # 1e-6 s: see the module docstring
+    assert {c["edge"] for c in res.stop_contacts} == {"K4", "K3"}  # fork and shock
