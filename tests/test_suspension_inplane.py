@@ -68,7 +68,7 @@ def stop(d, clearance, k):
 
 
 def sport_toml():
-    return "\n".join(f"{k} = {v!r}" for k, v in SPORT.items())
+    return "".join(f"{k} = {v!r}\n" for k, v in SPORT.items())
 
 
 @lru_cache(maxsize=1)
@@ -172,3 +172,111 @@ def test_inplane_bump_with_a_damper_curve_and_stops_matches_the_hand_written_lag
         assert len(got) == len(want)
         assert np.allclose(got, want, atol=1e-6)   # 1e-6 s: see the module docstring
     assert {c["edge"] for c in res.stop_contacts} == {"K4", "K3"}  # fork and shock
+
+
+# -- graph-file models: the actuated spring-dampers are the corners -----------------------
+QC_GRAPH = """
+name = "file_qc"
+ground = "Q"
+nodes = ["S", "U", "P"]
+body = "M_s"
+edges = [
+  {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
+  {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
+  {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = "z_u"},
+  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s", \
+preload = "F_s"},
+  {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", preload = "F_t"},
+  {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "-m_s*g"},
+  {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
+  {name = "U_a", type = "force_driver", tail = "U", head = "S", input = "ACTUATOR"},
+]
+"""
+
+
+def _graph_model(tmp_path, actuator="force"):
+    path = tmp_path / f"qc_{actuator}.toml"
+    path.write_text(QC_GRAPH.replace("ACTUATOR", actuator), encoding="utf-8")
+    return get_model(str(path))
+
+
+def test_graph_file_quarter_car_with_curves_matches_hand_written_equations(tmp_path):
+    # the hand-written quarter car of tests/test_suspension_simulation.py (Newton's law
+    # typed in, its own statics and events) with its parameter file: a damper and a
+    # spring curve, a bump stop and a top-out spring on the one suspension
+    from test_suspension_simulation import QC_TOML, quarter_car_reference
+
+    model = _graph_model(tmp_path)
+    assert model.schema.corners == {"front": ("k_s", "c_s"), "rear": ("k_s", "c_s")}
+    pset = ParameterSet.from_toml(model.schema, QC_TOML)
+    h, L, x0, V = 0.07, 0.5, 0.5, 10.0
+
+    def road_h(t):
+        x = V * t - x0
+        return h / 2 * (1 - np.cos(2 * np.pi * x / L)) if 0 <= x <= L else 0.0
+
+    res = simulate_nonlinear(model, pset, road=CosineBump(h, L, x0=x0), speed=V,
+                             duration=0.3, dt=1e-3, rtol=1e-8, atol=1e-12)
+    sol, _ = quarter_car_reference(road_h, 0.3, res.t)
+    for i, name in enumerate(["z_s", "z_u"]):
+        # 1e-5 of the motion, as for the built-in quarter car (see the module docstring)
+        assert np.allclose(res.states[name], sol.y[i], atol=1e-5 * np.abs(sol.y[0]).max())
+    want = _pairs(sol.t_events[0])
+    got = sorted((c["start"], c["end"]) for c in res.stop_contacts if c["stop"] == "bump")
+    assert want and len(got) == len(want)
+    assert np.allclose(got, want, atol=1e-6)
+    assert {c["edge"] for c in res.stop_contacts} == {"K_s"}
+
+
+def test_a_linear_curve_reproduces_the_linear_graph_model(tmp_path):
+    model = _graph_model(tmp_path, "force_rear")
+    assert model.schema.corners == {"rear": ("k_s", "c_s")}
+    base = "m_s = 118.0\nm_u = 22.0\nk_s = 24000.0\nc_s = 1800.0\nk_t = 190000.0\n"
+    linear = (base + "[curves.damper_rear]\nvelocity = [-1.0, 0.0, 2.0]\n"
+              "force = [-1800.0, 0.0, 3600.0]\n[curves.spring_rear]\n"
+              "deflection = [-0.1, 0.0, 0.1]\nforce = [-2400.0, 0.0, 2400.0]\n")
+    curved = ParameterSet.from_toml(model.schema, linear)
+    plain = ParameterSet.from_toml(model.schema, base)
+    # the tangents are the linear coefficients: every linear analysis is the same
+    assert curved.to_dict() == plain.to_dict()
+    # and the nonlinear simulation with the curves is the graph's own linear element's
+    bump = CosineBump(0.04, 0.5, x0=0.3)
+    runs = [simulate_nonlinear(model, p, road=bump, speed=10.0, duration=0.25, dt=1e-3,
+                               rtol=1e-10, atol=1e-13) for p in (curved, plain)]
+    for name in ("z_s", "z_u"):
+        # two integrations of one equation at rtol 1e-10: equal far below the motion
+        scale = np.abs(runs[1].states[name]).max()
+        assert np.allclose(runs[0].states[name], runs[1].states[name], atol=1e-7 * scale)
+    from motovert.suspension.equivalent import equivalent_linearisation
+
+    eq = equivalent_linearisation(model, curved, road_class="C", speed=20.0)
+    assert eq.coefficients == pytest.approx({"c_s": 1800.0, "k_s": 24000.0}, rel=1e-12)
+
+
+def test_inplane_and_graph_file_hardware_refusals(tmp_path):
+    from motovert.errors import ParameterError
+    from motovert.models import motorcycle_inplane, motorcycle_inplane_rider
+
+    seat = "[bump_stops.seat]\nclearance = 0.02\nk = 1e5\n"
+    with pytest.raises(ParameterError, match="unknown suspension corner 'seat' in "
+                       r"\[bump_stops.seat\]: model motorcycle_inplane has the corners "
+                       "front, rear"):
+        ParameterSet.from_toml(motorcycle_inplane.SCHEMA, sport_toml() + seat)
+    rider = motorcycle_inplane_rider.SCHEMA
+    assert rider.corners == {"front": ("k_sf", "c_sf"), "rear": ("k_sr", "c_sr"),
+                             "seat": ("k_r", "c_r")}
+    # a graph file without an actuator in parallel with a spring-damper has no corners
+    path = tmp_path / "bare.toml"
+    path.write_text(QC_GRAPH.replace(
+        '  {name = "U_a", type = "force_driver", tail = "U", head = "S", input = "ACTUATOR"},\n',
+        ""), encoding="utf-8")
+    bare = get_model(str(path))
+    base = "m_s = 118.0\nm_u = 22.0\nk_s = 24000.0\nc_s = 1800.0\nk_t = 190000.0\n"
+    with pytest.raises(ParameterError, match="model 'file_qc' has no suspension corners"):
+        ParameterSet.from_toml(bare.schema, base + "[bump_stops.front]\nclearance = 0.02\n"
+                               "k = 1e5\n")
+    # the corner is named by its actuator's input
+    named = _graph_model(tmp_path, "force_seat")
+    with pytest.raises(ParameterError, match="model file_qc has the corners seat"):
+        ParameterSet.from_toml(named.schema, base + "[bump_stops.front]\nclearance = 0.02\n"
+                               "k = 1e5\n")
