@@ -25,6 +25,8 @@ from motovert.suspension.equivalent import (
     equivalent_sweep,
     gaussian_equivalent,
     gaussian_mean,
+    mean_compression,
+    spring_curve,
 )
 
 # rebound 4000 N s/m, compression 1500 N s/m up to a knee at 0.3 m/s, then digressive
@@ -130,7 +132,14 @@ def test_equivalent_ride_rms_agrees_with_long_nonlinear_simulations():
     the tolerances bound: the body acceleration (what comfort depends on) within 3 %,
     the tyre load within 4 %, the damper velocity within 10 % (the true velocity is not
     Gaussian: skewed by the asymmetric damper, which the closure ignores) and the
-    travel's standard deviation within 20 %; the mean packing-down E[F(v)]/k within 15 %.
+    travel's standard deviation within 20 %.  The mean state: the packing-down mu (the
+    spring's mean force balancing E[D(v)], here mu = E[D(v)]/k) within 10 % and the RMS
+    travel from the static position sqrt(mu^2 + sigma^2) within 10 % (measured: acc_s
+    2.3 %, tyre load 0.1 %, damper velocity 4.8 %, travel sigma 10 %, mu 4.7 %, travel
+    from static 6.6 %; sigma alone, without the mean, would miss the latter by 48 %).
+    The mean of 45 s of travel carries a sampling error of a few per cent of mu (sigma
+    over the root of the ~500 independent samples a 1-2 Hz travel gives): 10 % leaves
+    that and the closure's 5 %.
     """
     model = get_model("quarter_car")
     pset = _qc(_damper(ASYM_V, ASYM_F))
@@ -159,7 +168,8 @@ def test_equivalent_ride_rms_agrees_with_long_nonlinear_simulations():
                           "travel": np.std(res["travel"][keep]),
                           "tire_force": np.std(res["tire_force"][keep]),
                           "velocity": np.std(vel[keep])})
-        packing.append(-np.mean(runs[0]["travel"][runs[0].t >= 1.0]))
+        travel = runs[0]["travel"][runs[0].t >= 1.0]
+        packing.append((-np.mean(travel), np.mean(travel ** 2)))
 
     def mean(rows, key):
         return math.sqrt(np.mean([r[key] ** 2 for r in rows]))
@@ -169,7 +179,107 @@ def test_equivalent_ride_rms_agrees_with_long_nonlinear_simulations():
     tolerance = {"acc_s": 0.03, "tire_force": 0.04, "velocity": 0.10, "travel": 0.20}
     for key, tol in tolerance.items():
         assert mean(nonlinear, key) == pytest.approx(want[key], rel=tol), key
-    assert np.mean(packing) == pytest.approx(eq.rms["rear"]["mean_compression"], rel=0.15)
+    rear = eq.rms["rear"]
+    assert np.mean([p[0] for p in packing]) == pytest.approx(rear["mean_compression"], rel=0.1)
+    assert rear["rms_from_static"] == pytest.approx(
+        math.hypot(rear["mean_compression"], rear["deflection"]), rel=1e-15)
+    assert math.sqrt(np.mean([p[1] for p in packing])) == pytest.approx(
+        rear["rms_from_static"], rel=0.1)
+
+
+# a progressive spring (24 kN/m, rising to 50 kN/m past 8 mm) and a bump stop at 15 mm
+PROGRESSIVE = ("[curves.spring_rear]\ndeflection = [-0.05, 0.0, 0.008, 0.05]\n"
+               "force = [-1000.0, 0.0, 192.0, 2292.0]\n"
+               "[bump_stops.rear]\nclearance = 0.015\nk = 200000.0\n")
+
+
+def _quad_gaussian(fn, mean, sigma, points):
+    """E[fn(x)] for x ~ N(mean, sigma^2) by quad on each piece between the kinks."""
+    def pdf(x):
+        return math.exp(-0.5 * ((x - mean) / sigma) ** 2) / (sigma * math.sqrt(2 * math.pi))
+
+    edges = [-np.inf, *points, np.inf]
+    return sum(quad(lambda x: fn(x) * pdf(x), a, b, epsabs=0, epsrel=1e-12)[0]
+               for a, b in zip(edges[:-1], edges[1:], strict=True))
+
+
+@pytest.mark.parametrize("mean, sigma", [(0.004, 0.003), (-0.02, 0.01), (0.03, 0.002)])
+def test_expectations_about_a_mean_match_quadrature(mean, sigma):
+    corner = _qc("c_s = 1800.0\n" + PROGRESSIVE).hardware.corners["rear"]
+    total = spring_curve(corner, 0.0)
+    points = [-0.05, 0.0, 0.008, 0.015, 0.05]
+
+    def force(d):
+        return corner.spring(d) + corner.stop.force(d)
+
+    k_eq = _quad_gaussian(lambda d: force(d) * (d - mean), mean, sigma, points) / sigma**2
+    slope = _quad_gaussian(lambda d: (force(d + 1e-7) - force(d - 1e-7)) / 2e-7, mean,
+                           sigma, points)
+    # 1e-9: quad's tolerance on each piece plus erfc's round-off
+    assert gaussian_equivalent(total, sigma, mean) == pytest.approx(k_eq, rel=1e-9)
+    # Stein's lemma: the equivalent stiffness about the mean is the mean slope (the
+    # central difference is exact on the pieces; 1e-6 for the kinks it straddles)
+    assert gaussian_equivalent(total, sigma, mean) == pytest.approx(slope, rel=1e-6)
+    assert gaussian_mean(total, sigma, mean) == pytest.approx(
+        _quad_gaussian(force, mean, sigma, points), rel=1e-9)
+
+
+def test_mean_compression_carries_the_damper_mean_force():
+    corner = _qc("c_s = 1800.0\n" + PROGRESSIVE).hardware.corners["rear"]
+    total = spring_curve(corner, 0.0)
+    sigma, target = 0.0045, 161.76
+    mu = mean_compression(total, sigma, target)
+    # the balance, by quadrature of the spring and stop as read (1e-9 of the force)
+    mean_force = _quad_gaussian(lambda d: corner.spring(d) + corner.stop.force(d), mu, sigma,
+                                [-0.05, 0.0, 0.008, 0.015, 0.05])
+    assert mean_force == pytest.approx(target, rel=1e-9)
+    # a linear spring: mu = E[D] / k exactly
+    assert mean_compression(Curve("spring", [-1.0, 0.0, 1.0], [-24000.0, 0.0, 24000.0]),
+                            sigma, target) == pytest.approx(target / 24000.0, rel=1e-12)
+    assert mean_compression(total, sigma, 0.0) < 0.0  # stiffer in compression: it rises
+
+
+def test_packing_on_a_progressive_spring_and_stop_agrees_with_long_simulations():
+    """The damper of the test above with a progressive spring and a bump stop: the
+    packed-down suspension works where the spring is stiffer, so the mean iteration
+    raises k_eq from 23.1 kN/m (the zero-mean Gaussian about the static position) to
+    34.8 kN/m.  Same road, speed, seeds and durations as above (3 x 16 s).  Measured
+    against the nonlinear runs: acc_s 0.8 % (zero-mean closure: 2.6 %), tyre load 0.7 %
+    (1.1 %), the mean compression 2.7 % (E[D]/k_eq of the zero-mean closure: 23 %), the
+    RMS travel from static 4.4 % (11 %).  Tolerances: 3 % (acc_s, tyre load: the 2.5 %
+    sampling error measured above plus margin) and 10 % (the means, as above).
+    """
+    model = get_model("quarter_car")
+    pset = _qc(_damper(ASYM_V, ASYM_F) + PROGRESSIVE)
+    V, cls, band = 15.0, "C", (0.01, 3.0)
+    eq = equivalent_linearisation(model, pset, road_class=cls, speed=V)
+    rear = eq.rms["rear"]
+    total = spring_curve(pset.hardware.corners["rear"], 0.0)
+    # the fixed point: the stiffness about the mean the damper's mean force sets
+    assert eq.coefficients["k_s"] == pytest.approx(gaussian_equivalent(
+        total, rear["deflection"], rear["mean_compression"]), rel=1e-6)
+    assert gaussian_mean(total, rear["deflection"], rear["mean_compression"]) == pytest.approx(
+        rear["mean_damper_force"], rel=1e-9)
+    assert eq.coefficients["k_s"] > 1.4 * gaussian_equivalent(total, rear["deflection"])
+    ride = ride_response(model, eq.params, road_class=cls, speed=V)
+    f = ride.freq_hz
+    inside = (f >= band[0] * V) & (f <= band[1] * V)
+    want = {k: math.sqrt(np.trapezoid(ride.psd[k][inside], f[inside]))
+            for k in ("acc_s", "tire_force")}
+    got = {"acc_s": [], "tire_force": [], "mean": [], "square": []}
+    for seed in range(3):
+        res = simulate_nonlinear(model, pset, road=RandomRoad(cls, seed=seed, band=band),
+                                 speed=V, duration=16.0, dt=2e-3, unilateral=False)
+        keep = res.t >= 1.0
+        for key in ("acc_s", "tire_force"):
+            got[key].append(np.var(res[key][keep]))
+        got["mean"].append(-np.mean(res["travel"][keep]))
+        got["square"].append(np.mean(res["travel"][keep] ** 2))
+    for key in ("acc_s", "tire_force"):
+        assert math.sqrt(np.mean(got[key])) == pytest.approx(want[key], rel=0.03), key
+    assert np.mean(got["mean"]) == pytest.approx(rear["mean_compression"], rel=0.1)
+    assert math.sqrt(np.mean(got["square"])) == pytest.approx(rear["rms_from_static"],
+                                                               rel=0.1)
 
 
 def test_equivalent_sweep_over_road_classes_and_speeds():

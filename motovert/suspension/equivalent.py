@@ -22,11 +22,20 @@ spectral ride analysis (:func:`motovert.ride.ride_response` on the state space w
 outputs are each hardware corner's deflection and its rate), the coefficients are
 updated, until the largest relative change is below ``tol``.
 
-The motion is linearised about zero mean.  An asymmetric damper also has a mean force
-``E[F(v)]`` on the road, which the spring in parallel carries: the suspension packs
-down by ``E[F(v)] / k_eq`` on average; it is reported (``mean_compression``) but not fed
-back into the fluctuations.  The test suite measures the accuracy against long
-nonlinear simulations on the quarter car (see the user guide).
+The mean is iterated too.  The extension rate of a stationary motion has zero mean, but
+an asymmetric damper has a mean force ``E[D(v)]`` on the road (rebound stronger than
+compression: > 0, pulling the ends together), which the spring and stops in parallel
+carry: the suspension's mean force is its static one (each suspension of the zoo's models
+is the only support in its load path), so the mean compression mu solves
+``E[S(d) + B(d)] = E[D(v)]`` with d ~ N(mu, sigma_d^2), and the stiffness is the Gaussian
+equivalent about that mean, ``k_eq = E[(S + B)(d) (d - mu)] / sigma_d^2`` (= E[S' + B']
+by Stein's lemma; for the piecewise-linear S + B in closed form as above, in d - mu).
+With a linear spring and no stops, mu = E[D(v)] / k and k_eq = k; with a progressive
+spring or a bump stop the packed-down suspension is stiffer.  The linear model's
+fluctuations are about the mean position; ``rms_from_static`` =
+``sqrt(mu^2 + sigma_d^2)`` is the RMS compression from the static position.  The test
+suite measures the accuracy against long nonlinear simulations on the quarter car (see
+the user guide).
 """
 
 import math
@@ -44,7 +53,8 @@ from motovert.models.parameters import ParameterSet
 from motovert.suspension.curves import Curve
 from motovert.suspension.hardware import corner_edges
 
-__all__ = ["gaussian_equivalent", "gaussian_mean", "equivalent_linearisation", "equivalent_sweep",
+__all__ = ["gaussian_equivalent", "gaussian_mean", "mean_compression",
+           "equivalent_linearisation", "equivalent_sweep",
            "EquivalentResult", "linearised_params", "describe", "spring_curve",
            "LINEARISATIONS"]
 
@@ -71,29 +81,35 @@ def _sigma(sigma):
                           error=InputError)
 
 
-def _segments(curve, sigma):
-    """Each linear piece ``F = a + slope v`` of the curve with its ends in units of sigma:
-    ``(a, slope, z_lower, z_upper)``, the outer pieces running to -inf and +inf."""
+def _segments(curve, sigma, mean=0.0):
+    """Each linear piece of the curve in the centred variable y = v - mean,
+    ``F = a + slope y``, with its ends in units of sigma: ``(a, slope, z_lower,
+    z_upper)``, the outer pieces running to -inf and +inf."""
     x, f, b = curve.x, curve.force, curve.slopes
     edges = [-math.inf, *x[1:-1], math.inf]
     for i, slope in enumerate(b):
-        yield f[i] - slope * x[i], slope, edges[i] / sigma, edges[i + 1] / sigma
+        yield (f[i] + slope * (mean - x[i]), slope, (edges[i] - mean) / sigma,
+               (edges[i + 1] - mean) / sigma)
 
 
-def gaussian_equivalent(curve, sigma):
-    """``E[F(v) v] / E[v^2]`` for v zero-mean Gaussian of RMS ``sigma`` (see the module).
+def gaussian_equivalent(curve, sigma, mean=0.0):
+    """``E[F(v) (v - mu)] / sigma^2`` for v Gaussian of mean ``mu`` and standard deviation
+    ``sigma`` (see the module; ``E[F(v) v] / E[v^2]`` for the zero mean).
 
     Parameters
     ----------
     curve : Curve
         A piecewise-linear curve (or any object with ``x``, ``force`` and ``slopes``).
     sigma : float
-        RMS of the abscissa [m/s or m], > 0.
+        Standard deviation of the abscissa [m/s or m], > 0.
+    mean : float, optional
+        Its mean mu [m/s or m] (default 0).
 
     Returns
     -------
     float
-        The equivalent coefficient [N s/m or N/m].
+        The equivalent coefficient [N s/m or N/m]: by Stein's lemma the mean slope
+        ``E[F'(v)]`` of the curve under that Gaussian.
 
     Examples
     --------
@@ -103,22 +119,23 @@ def gaussian_equivalent(curve, sigma):
     """
     sigma = _sigma(sigma)
     terms = []
-    for a, slope, zl, zu in _segments(curve, sigma):
+    for a, slope, zl, zu in _segments(curve, sigma, mean):
         terms.append(a / sigma * (_phi(zl) - _phi(zu)))
         terms.append(slope * (_psi(zu) - _psi(zl)))
     return math.fsum(terms)
 
 
-def gaussian_mean(curve, sigma):
-    """``E[F(v)]`` for v zero-mean Gaussian of RMS ``sigma`` [N] (closed form per segment:
+def gaussian_mean(curve, sigma, mean=0.0):
+    """``E[F(v)]`` for v Gaussian of mean ``mu`` (default 0) and standard deviation
+    ``sigma`` [N] (closed form per segment, in y = v - mu:
     ``a_i (Phi(z_i+1) - Phi(z_i)) + b_i sigma (phi(z_i) - phi(z_i+1))``).
 
-    Zero for an odd curve; for an asymmetric damper the mean force that packs the
-    suspension down (rebound stronger than compression: > 0).
+    Zero for an odd curve about a zero mean; for an asymmetric damper the mean force that
+    packs the suspension down (rebound stronger than compression: > 0).
     """
     sigma = _sigma(sigma)
     terms = []
-    for a, slope, zl, zu in _segments(curve, sigma):
+    for a, slope, zl, zu in _segments(curve, sigma, mean):
         terms.append(a * (_Phi(zu) - _Phi(zl)))
         terms.append(slope * sigma * (_phi(zl) - _phi(zu)))
     return math.fsum(terms)
@@ -150,14 +167,17 @@ class EquivalentResult:
     coefficients, tangent : dict of str -> float
         Equivalent and tangent value of every replaced parameter [N/m or N s/m].
     rms : dict of str -> dict
-        Per corner the RMS extension rate ``velocity`` [m/s] and ``deflection`` [m] of
-        the converged linear model, the damper's mean force ``mean_damper_force`` [N]
-        and the mean compression it causes, ``mean_compression`` [m] (packing: an
-        asymmetric damper lowers the mean ride position; see :func:`gaussian_mean`).
+        Per corner the RMS extension rate ``velocity`` [m/s] and the standard deviation
+        of the deflection ``deflection`` [m] of the converged linear model, the damper's
+        mean force ``mean_damper_force`` [N], the mean compression it causes,
+        ``mean_compression`` [m] (packing: an asymmetric damper lowers the mean ride
+        position; see :func:`mean_compression`), and the RMS compression from the static
+        position ``rms_from_static`` = sqrt(mean^2 + deflection^2) [m].
     iterations : int
         Fixed-point iterations to convergence.
     history : list of dict
-        The coefficients after each iteration.
+        The coefficients after each iteration, the corners' ``mean_compression`` [m]
+        and the relative ``change``.
     road_class : str or None
     gd_n0 : float
         Road roughness [m^3].
@@ -196,7 +216,8 @@ class EquivalentResult:
         for corner, r in self.rms.items():
             lines.append(f"  {corner}: RMS extension rate {r['velocity']:.4g} m/s, RMS "
                          f"deflection {r['deflection'] * 1e3:.4g} mm, mean compression "
-                         f"(packing) {r['mean_compression'] * 1e3:.4g} mm")
+                         f"(packing) {r['mean_compression'] * 1e3:.4g} mm, RMS from static "
+                         f"{r['rms_from_static'] * 1e3:.4g} mm")
         return "\n".join(lines)
 
     __str__ = table
@@ -248,38 +269,76 @@ def _rms(model, pset, edges, road, ride_options):
                 "deflection": float(result.rms[f"{c}_deflection"])} for c in edges}, result
 
 
-def _packing(pset, coefficients, rms):
-    """Mean compression of each damper-curve corner [m]: ``E[D(v)] / k_eq``.
+def mean_compression(curve, sigma, force):
+    """The mean compression mu [m] at which the spring-and-stops ``curve`` carries the
+    mean force ``force`` [N] under a Gaussian compression of standard deviation ``sigma``
+    [m]: the root of ``E[S(d)] = force``, d ~ N(mu, sigma^2).
 
-    The damper's mean force must be carried by the spring in parallel (the body and
-    the wheel are in mean equilibrium and each suspension of the zoo's models is the
-    only support in its load path), so an asymmetric damper lowers the mean ride
-    position by ``E[D(v)] / k`` (rebound stronger than compression: packs down).
+    ``E[S]`` rises with mu (its slope ``E[S']`` is the equivalent stiffness, > 0), so the
+    root is bracketed by stepping out from 0 and found by Brent's method to 1e-15 m.
     """
-    for name, corner in pset.hardware.corners.items():
-        r = rms[name]
-        mean = (0.0 if corner.damper is None or r["velocity"] == 0.0
-                else gaussian_mean(corner.damper, r["velocity"]))
-        k = coefficients.get(corner.spring_key, pset[corner.spring_key])
-        r["mean_damper_force"] = mean
-        r["mean_compression"] = mean / k
+    from scipy.optimize import brentq
+
+    def excess(mu):
+        return gaussian_mean(curve, sigma, mu) - force
+
+    f0 = excess(0.0)
+    if f0 == 0.0:
+        return 0.0
+    step = math.copysign(max(abs(f0) / max(curve.tangent(), 1e-300), sigma), -f0)
+    lo, hi = 0.0, step
+    for _ in range(200):
+        if math.copysign(1.0, excess(hi)) != math.copysign(1.0, f0):
+            break
+        lo, hi = hi, 2.0 * hi
+    else:
+        raise ConvergenceError(f"no mean compression carries the mean force {force:.6g} N "
+                               f"on {curve.where} (its force does not reach it)")
+    return brentq(excess, min(lo, hi), max(lo, hi), xtol=1e-15, rtol=4 * np.finfo(float).eps)
 
 
 def _update(pset, rms):
-    """The coefficients for the RMS values ``rms`` (``pset``: the set as read, whose
-    stiffness is the linear one where a corner has a stop but no spring curve)."""
-    out = {}
+    """The coefficients and the mean state of every corner for the RMS values ``rms``
+    (``pset``: the set as read, whose stiffness is the linear one where a corner has a
+    stop but no spring curve).
+
+    The extension rate has zero mean (the motion is stationary), so the damping is
+    ``E[D(v) v] / sigma_v^2``; the damper's mean force ``E[D(v)]`` must be carried by the
+    spring and stops in parallel (the body and the wheel are in mean equilibrium and each
+    suspension of the zoo's models is the only support in its load path, so its mean
+    force is its static one), which fixes the mean compression mu
+    (:func:`mean_compression`); the stiffness is then ``E[S(d) (d - mu)] / sigma_d^2``
+    about that mean.  Returns ``(coefficients, {corner: {"mean_damper_force",
+    "mean_compression"}})``.
+    """
+    out, means = {}, {}
     for name, corner in pset.hardware.corners.items():
         r = rms[name]
+        damper_mean = 0.0
         if corner.damper is not None:
-            out[corner.damper_key] = (corner.damper.tangent() if r["velocity"] == 0.0
-                                      else gaussian_equivalent(corner.damper, r["velocity"]))
+            if r["velocity"] == 0.0:
+                out[corner.damper_key] = corner.damper.tangent()
+            else:
+                out[corner.damper_key] = gaussian_equivalent(corner.damper, r["velocity"])
+                damper_mean = gaussian_mean(corner.damper, r["velocity"])
+        k = pset[corner.spring_key]
+        total = spring_curve(corner, k if corner.spring is None else 0.0)
+        mu = 0.0 if r["deflection"] == 0.0 else mean_compression(total, r["deflection"],
+                                                                    damper_mean)
         if corner.spring is not None or corner.stop is not None:
-            k = pset[corner.spring_key]
-            total = spring_curve(corner, k if corner.spring is None else 0.0)
             out[corner.spring_key] = (total.tangent() if r["deflection"] == 0.0
-                                      else gaussian_equivalent(total, r["deflection"]))
-    return out
+                                      else gaussian_equivalent(total, r["deflection"], mu))
+        means[name] = {"mean_damper_force": damper_mean, "mean_compression": mu}
+    return out, means
+
+
+def _change(new, old, means, old_means, rms):
+    """The largest relative change of a coefficient, or of a mean compression relative
+    to its corner's RMS deflection."""
+    changes = [abs(new[k] - old[k]) / max(abs(old[k]), 1e-300) for k in new]
+    changes += [abs(m["mean_compression"] - old_means[c]["mean_compression"])
+                / max(rms[c]["deflection"], 1e-300) for c, m in means.items()]
+    return max(changes, default=0.0)
 
 
 def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, gd_n0=None,
@@ -330,22 +389,26 @@ def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, 
     pset = ParameterSet(pset.schema, {**pset.to_dict(), **pset.hardware.tangents()},
                         name=pset.name, notes=pset.notes, hardware=pset.hardware)
     current = pset
-    tangent = {k: pset[k] for k in _update(pset, _zero_rms(edges))}
+    tangent, means = _update(pset, _zero_rms(edges))
+    tangent = {k: pset[k] for k in tangent}
     coefficients = dict(tangent)
     history = []
     for iteration in range(1, max_iter + 1):
         rms, ride = _rms(model, current, edges, road, ride_options)
-        new = _update(pset, rms)
-        change = max((abs(new[k] - coefficients[k]) / max(abs(coefficients[k]), 1e-300)
-                      for k in new), default=0.0)
-        coefficients = new
-        history.append({**new, "change": change})
+        new, new_means = _update(pset, rms)
+        change = _change(new, coefficients, new_means, means, rms)
+        coefficients, means = new, new_means
+        history.append({**new, "mean_compression": {c: m["mean_compression"]
+                                                    for c, m in means.items()},
+                        "change": change})
         current = ParameterSet(pset.schema, {**pset.to_dict(), **new},
                                name=f"{pset.name} (equivalent)", notes=pset.notes,
                                hardware=pset.hardware, linearisation="equivalent")
         if change <= tol:
             rms, ride = _rms(model, current, edges, road, ride_options)
-            _packing(pset, new, rms)
+            for c, r in rms.items():  # the mean state of the converged coefficients
+                r.update(means[c])
+                r["rms_from_static"] = math.hypot(r["mean_compression"], r["deflection"])
             return EquivalentResult(current, dict(new), tangent, rms, iteration, history,
                                     ride.road_class, ride.gd_n0, speed, tol)
     raise ConvergenceError(f"the equivalent linearisation of {pset.name!r} did not converge in "
