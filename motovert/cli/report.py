@@ -4,6 +4,7 @@ from motovert._defaults import DEFAULT_BUMP, DEFAULT_SPEED_M_S
 from motovert.cli.common import (
     add_comfort_options,
     add_json,
+    add_linearise,
     add_model_options,
     check_params,
     number,
@@ -30,6 +31,7 @@ def register(sub):
                    default=DEFAULT_SPEED_M_S, metavar="V",
                    help=f"speed V [m/s] (default {DEFAULT_SPEED_M_S:g})")
     add_comfort_options(p)
+    add_linearise(p)  # --speed is the report's own: the equivalent one's road is class C
     add_json(p)
     p.set_defaults(run=run)
 
@@ -49,7 +51,8 @@ def run(args):
     check_params(args.params)
     path = write_report(args.out, args.model, args.params, force=args.force,
                         speed=args.speed, progress=_progress,
-                        comfort_output=args.comfort_output, exposure_s=args.exposure)
+                        comfort_output=args.comfort_output, exposure_s=args.exposure,
+                        linearise=args.linearise)
     emit(args, {"report": str(path), "model": args.model}, f"wrote {path}")
     if not args.json:
         say(f"open it in a browser: file://{path.resolve()}")

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import motovert
+from motovert.report.hardware_section import linearise
 from motovert.report.html import escape, page
 from motovert.report.rendering import parallel_figures
 from motovert.report.sections import SECTIONS, Context
@@ -41,6 +42,7 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
 
     model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
+    linearise(ctx)  # the set the linear sections analyse (suspension hardware)
     rendered, data = [], {}
     with parallel_figures() as figures:  # figures drawn on the other cores meanwhile
         for i, (anchor, heading, build) in enumerate(SECTIONS):

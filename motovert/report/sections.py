@@ -35,13 +35,17 @@ class Context:
     controller: str = "lqr"
     comfort_output: str | None = None  # ISO 2631-1 comfort point (None: the model's)
     exposure_s: float = 3600.0  # daily exposure [s] of the estimated VDV and health zone
+    linearise: str = "tangent"  # of suspension hardware (see report.hardware_section)
+    linearisation: dict = field(default_factory=dict)
+    equivalent: object = None
     summary: list = field(default_factory=list)
 
     def __post_init__(self):
-        from motovert._validate import check_positive, check_speed
+        from motovert._validate import check_choice, check_positive, check_speed
         from motovert.errors import InputError
         from motovert.road import road_class
 
+        check_choice(self.linearise, "linearise", ("tangent", "equivalent"))
         self.speed = check_speed(self.speed)
         self.bump_height = check_positive(self.bump_height, "h", "m", label="bump height",
                                           error=InputError)
@@ -305,11 +309,13 @@ def bode(ctx):
 
 def _registry():
     from motovert.report import analysis_sections as more
+    from motovert.report.hardware_section import hardware
     from motovert.report.rider_section import rider
     from motovert.report.tuning_section import tuning
 
     return [
         ("parameters", "Parameters", parameters),
+        ("hardware", "Suspension hardware and its linearisation", hardware),
         ("graph", "Linear graph", graph),
         ("equations", "Equations of motion", equations),
         ("modes", "Modal analysis", modes),
