@@ -260,7 +260,9 @@ def _hardware(schema, data, source):
         return None
     if not schema.corners:
         raise ParameterError(f"{source}: model {schema.model!r} has no suspension corners for "
-                             f"hardware tables ({', '.join(tables)})")
+                             f"hardware tables ({', '.join(tables)}); a graph file's corners "
+                             "are its spring-dampers with an actuator (a force driver with an "
+                             "input) on the same two nodes")
     base = Path.cwd() if source == "<string>" else Path(source).parent
     return read_hardware(tables, corners=schema.corners, model=schema.model, source=source,
                          base=base)

@@ -10,7 +10,9 @@ rate ``x'``::
     H = F0 + S(-x) + B(-x) - D(x')
 
 with ``F0`` the static preload, ``S`` the spring curve (or ``k d``), ``B`` the bump
-stop and top-out spring, ``D`` the damper curve (or ``c x'``).  Each stop side gives
+stop and top-out spring, ``D`` the damper curve (or ``c x'``).  On a planar graph (the
+in-plane bikes) ``x`` is the element's exact extension along its own line (the fork's
+slide, the shock's eye-to-eye length change) and the cut element a line force along it.  Each stop side gives
 an event ``g = d - clearance`` (``-d - extension_clearance`` for a top-out), positive
 in contact, and the contact intervals are read off the events' crossings.
 """
