@@ -280,3 +280,32 @@ def test_inplane_and_graph_file_hardware_refusals(tmp_path):
     with pytest.raises(ParameterError, match="model file_qc has the corners seat"):
         ParameterSet.from_toml(named.schema, base + "[bump_stops.front]\nclearance = 0.02\n"
                                "k = 1e5\n")
+
+
+def test_planar_graph_corners_need_a_line_force():
+    """On a planar graph the actuator that marks a corner must act along the element's
+    line (a line_force); a vertical force driver on the same nodes does not."""
+    from motovert.graph import (
+        LineForce,
+        LineSpringDamper,
+        PlanarForceDriver,
+        PlanarGraph,
+        PlanarMass,
+    )
+    from motovert.models.custom import hardware_corners
+
+    def graph(actuator):
+        g = PlanarGraph("Q", nodes=["A", "B"], name="two_masses")
+        g.add(PlanarMass("M1", "Q", "A", m=sp.Symbol("m_1")))
+        g.add(PlanarMass("M2", "Q", "B", m=sp.Symbol("m_2")))
+        g.add(LineSpringDamper("K", "A", "B", k=sp.Symbol("k"), c=sp.Symbol("c")))
+        g.add(actuator)
+        return g
+
+    keys = {"m_1", "m_2", "k", "c"}
+    along = graph(LineForce("U", "A", "B", input="force_rear"))
+    assert hardware_corners(along, keys) == {"rear": ("k", "c")}
+    vertical = graph(PlanarForceDriver("U", "A", "B", input="force_rear", direction="z"))
+    assert hardware_corners(vertical, keys) == {}
+    # a spring-damper whose stiffness is not a single parameter carries no hardware
+    assert hardware_corners(along, keys - {"k"}) == {}
