@@ -96,6 +96,7 @@ def test_cli_report_linearise_equivalent_shows_the_coefficients(tmp_path, capsys
     # the linear sections analyse the equivalent set, and the page says so
     assert data["sections"]["modes"] == _json(modal_analysis(model, eq.params).to_dict())
     assert "equivalent (Gaussian, ISO road C at 15 m/s" in html
+    assert f"mean compression (packing) rear {r['mean_compression'] * 1e3:.3g} mm" in html
     summary = {s["section"]: s["html"] for s in data["summary"]}
     assert summary["hardware"].startswith("equivalent (Gaussian")
 

@@ -482,5 +482,8 @@ def describe(info):
     if info["linearisation"] == "tangent":
         return f"linearisation: tangent at the static position ({values})"
     road = info["road_class"] or f"Gd(n0) = {info['gd_n0']:.3g} m^3"
+    means = ", ".join(f"{c} {r['mean_compression'] * 1e3:.3g} mm"
+                      for c, r in info.get("rms", {}).items())
     return (f"linearisation: equivalent (Gaussian, ISO road {road} at "
-            f"{info['speed_m_s']:g} m/s, {info['iterations']} iterations): {values}")
+            f"{info['speed_m_s']:g} m/s, {info['iterations']} iterations): {values}"
+            + (f"; mean compression (packing) {means}" if means else ""))
