@@ -265,6 +265,17 @@ def test_inplane_and_graph_file_hardware_refusals(tmp_path):
     rider = motorcycle_inplane_rider.SCHEMA
     assert rider.corners == {"front": ("k_sf", "c_sf"), "rear": ("k_sr", "c_sr"),
                              "seat": ("k_r", "c_r")}
+    # linear curves along the fork and the shock are the linear set: every linear
+    # analysis of the in-plane bike is unchanged
+    linear = (f"[curves.damper_front]\nvelocity = [-1.0, 0.0, 1.0]\nforce = "
+              f"[{-SPORT['c_sf']}, 0.0, {SPORT['c_sf']}]\n[curves.spring_rear]\n"
+              f"deflection = [-0.01, 0.0, 0.02]\nforce = "
+              f"[{-0.01 * SPORT['k_sr']}, 0.0, {0.02 * SPORT['k_sr']}]\n")
+    plain = ParameterSet.from_toml(motorcycle_inplane.SCHEMA, sport_toml())
+    curved = ParameterSet.from_toml(motorcycle_inplane.SCHEMA, sport_toml() + linear)
+    assert curved.to_dict() == pytest.approx(plain.to_dict(), rel=1e-15)
+    assert curved.hardware.tangents() == pytest.approx({"c_sf": SPORT["c_sf"],
+                                                        "k_sr": SPORT["k_sr"]}, rel=1e-15)
     # a graph file without an actuator in parallel with a spring-damper has no corners
     path = tmp_path / "bare.toml"
     path.write_text(QC_GRAPH.replace(
