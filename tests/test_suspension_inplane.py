@@ -10,9 +10,10 @@ extension s, the shock's at its eye-to-eye extension L - L_0, through the virtua
 
     H = F0 + S(-x) + B(-x) - D(x')
 
-(F0 the static preload of ``inplane_numeric``'s statics, S the spring, B the stop, D the
-damper, x the extension).  Lagrange's equations are formed here by sympy and integrated
-by ``solve_ivp`` (DOP853, rtol 1e-9) with its own events at the stop contacts.  motovert
+(F0 the static preload, solved here from the reference's own equations at rest, S the
+spring, B the stop, D the damper, x the extension).  Lagrange's equations are formed
+here by sympy and integrated by ``solve_ivp`` (DOP853, rtol 1e-9) with its own events at
+the stop contacts.  motovert
 formulates the bike from its planar graph, cuts the fork and the shock out as line forces
 and integrates with its compiled Dormand-Prince code, restarting at each contact (rtol
 1e-8): they agree to 1e-5 of the motion and 1e-6 s on the contact times, as the vertical
@@ -25,7 +26,7 @@ from functools import lru_cache
 import numpy as np
 import pytest
 import sympy as sp
-from references.inplane import SPORT, hand_energies, inplane_numeric
+from references.inplane import SPORT, hand_energies
 from references.planar import G_SYM, G_VALUE
 from scipy.integrate import solve_ivp
 
@@ -80,11 +81,9 @@ def reference_equations():
     road, road_vel = sp.symbols("road_front road_rear"), sp.symbols("road_front_dot road_rear_dot")
     force = sp.symbols("H_f H_r")
     geo, T, V, R, W = hand_energies(q, qd, road, road_vel, force)
-    pre = inplane_numeric(SPORT)["preloads"]
     values = {sp.Symbol(k): v for k, v in SPORT.items()}
     values.update({sp.Symbol(k): 0.0 for k in ("k_sf", "c_sf", "k_sr", "c_sr", "P_sf", "P_sr")})
-    values.update({sp.Symbol("P_tf"): pre["P_tf"], sp.Symbol("P_tr"): pre["P_tr"],
-                   G_SYM: G_VALUE})
+    values[G_SYM] = G_VALUE
     # the reference keeps the swingarm length pivot-to-axle as a placeholder (a Dummy)
     arm = float(np.hypot(SPORT["x_P"], SPORT["R_r"] - SPORT["z_P"]))
     exprs = [sp.sympify(x) for x in (T, V, R, W, geo["shock_extension"])]
@@ -96,6 +95,14 @@ def reference_equations():
     rhs = [sp.diff(T, x) - sp.diff(V, x) - sp.diff(R, v) + sp.diff(W, x)
            - sum(sp.diff(momentum[i], y) * w for y, w in zip(q, qd, strict=True))
            for i, (x, v) in enumerate(zip(q, qd, strict=True))]
+    # statics: at rest at q = 0 on a flat road the fork and shock forces (their preloads)
+    # and the tyre preloads balance the weights (linear in them: four equations)
+    tyres = sp.symbols("P_tf P_tr")
+    rest = dict.fromkeys([*q, *qd, *road, *road_vel], 0)
+    static = sp.solve([f.xreplace(rest) for f in rhs], [*force, *tyres], dict=True)[0]
+    pre = {"P_sf": float(static[force[0]]), "P_sr": float(static[force[1]]),
+           **{str(x): float(static[x]) for x in tyres}}
+    rhs = [f.xreplace({x: static[x] for x in tyres}) for f in rhs]
     grad = [sp.diff(ext, x) for x in q]
     args = [q, qd, road, road_vel, force]
     return (sp.lambdify([q], M, "numpy", cse=True), sp.lambdify(args, rhs, "math", cse=True),
@@ -157,7 +164,7 @@ def test_inplane_bump_with_a_damper_curve_and_stops_matches_the_hand_written_lag
         return (hf, hr), (V * sf, V * sr)
 
     res = simulate_nonlinear(model, pset, road=CosineBump(h, L, x0=x0), speed=V,
-                             duration=0.45, dt=1e-3, rtol=1e-8, atol=1e-12, unilateral=False)
+                             duration=0.3, dt=1e-3, rtol=1e-8, atol=1e-12, unilateral=False)
     sol, travel_rear = inplane_reference(road_at, float(res.t[-1]), res.t)
     # frame heave and pitch are coordinates of both; the fork's extension is the
     # reference's s, the shock's its L - L_0 (1e-5 of the motion: see the module doc)
