@@ -13,11 +13,11 @@ extension s, the shock's at its eye-to-eye extension L - L_0, through the virtua
 (F0 the static preload, solved here from the reference's own equations at rest, S the
 spring, B the stop, D the damper, x the extension).  Lagrange's equations are formed
 here by sympy and integrated by ``solve_ivp`` (DOP853, rtol 1e-9) with its own events at
-the stop contacts.  motovert
-formulates the bike from its planar graph, cuts the fork and the shock out as line forces
-and integrates with its compiled Dormand-Prince code, restarting at each contact (rtol
-1e-8): they agree to 1e-5 of the motion and 1e-6 s on the contact times, as the vertical
-models' tests (tests/test_suspension_simulation.py) argue.
+the stop contacts.  motovert formulates the bike from its planar graph, cuts the fork and
+the shock out as line forces and integrates with its compiled Dormand-Prince code,
+restarting at each contact (rtol 1e-8): they agree to 1e-5 of the motion and 1e-6 s on
+the contact times, as the vertical models' tests (tests/test_suspension_simulation.py)
+argue.
 """
 
 import bisect
