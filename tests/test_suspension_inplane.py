@@ -327,3 +327,26 @@ def test_planar_graph_corners_need_a_line_force():
     assert hardware_corners(vertical, keys) == {}
     # a spring-damper whose stiffness is not a single parameter carries no hardware
     assert hardware_corners(along, keys - {"k"}) == {}
+
+
+def test_cli_simulates_a_graph_file_with_hardware(tmp_path, capsys):
+    import json
+
+    from test_suspension_simulation import QC_TOML
+
+    from motovert.cli import main
+
+    path = tmp_path / "qc_force.toml"
+    path.write_text(QC_GRAPH.replace("ACTUATOR", "force"), encoding="utf-8")
+    params = tmp_path / "hardware.toml"
+    params.write_text(QC_TOML, encoding="utf-8")
+    status = main(["simulate", "--nonlinear", "--model", str(path), "--params", str(params),
+                   "--road", "bump", "--height", "0.07", "--length", "0.5", "--speed", "10",
+                   "--duration", "0.3", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert status == 0
+    contacts = {(c["corner"], c["edge"], c["stop"]) for c in out["stop_contacts"]}
+    assert ("rear", "K_s", "bump") in contacts and {c[:2] for c in contacts} == {("rear", "K_s")}
+    status = main(["modes", "--model", str(path), "--params", str(params)])
+    assert status == 0
+    assert capsys.readouterr().out.startswith("linearisation: tangent at the static position")
