@@ -107,41 +107,166 @@ def _rates(M, C, K):
     return np.abs(np.linalg.eigvals(A))
 
 
+#: Sets per chunk of the certificate: its ~100 element-wise operations then run on arrays
+#: that stay in the processor's cache (a measured 1.5-2x over whole-batch arrays).
+_CHUNK = 4096
+
+
 def _certified(M, C, K):
     """Where the rate spread is provably <= MAX_RATE_SPREAD / 2, without eigenvalues.
 
-    Every eigenvalue of the state matrix ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` has
-    ``|lambda| <= ||A||`` and ``1 / |lambda| <= ||A^-1||`` in any induced norm, and
-    ``A^-1 = [[-K^-1 C, -K^-1 M], [I, 0]]``; so the spread ``max|lambda| / min|lambda|``
-    is at most ``||A||_inf ||A^-1||_inf``.  Where that bound is below half the limit
-    (the factor 2 covers rounding in the inverses, which must also pass a residual
-    check) the set is accepted as the eigenvalues would accept it; elsewhere the
-    eigenvalues decide.  For 10^5 sets this is about 15 times cheaper than eigvals.
+    Proof.  Let ``(lambda, x)`` be an eigenpair of ``(lambda^2 M + lambda C + K) x = 0``
+    (the eigenvalues of the state matrix are exactly these).  With M, C, K real symmetric
+    (checked), ``m = x^H M x > 0``, ``c = x^H C x`` and ``k = x^H K x`` are real and
+    ``m lambda^2 + c lambda + k = 0``.  Write ``L_M L_M^T = M`` and ``L_K L_K^T = K``
+    (Cholesky; both must succeed, so M and K are positive definite, k > 0) and
+    ``V = L_M^-1 L_K``, ``W = L_K^-1 L_M = V^-1``, ``Z = L_M^-1 C L_M^-T``.  The Rayleigh
+    quotients obey ``|c| / m <= ||Z||_2 =: beta``, ``k / m <= ||V||_2^2 =: w_max^2`` and
+    ``m / k <= ||W||_2^2 =: s^2`` (``L_M^-1 K L_M^-T = V V^T``, ``L_K^-1 M L_K^-T = W W^T``).
+
+    * Upper: if ``|lambda| > |c|/m + sqrt(k/m)`` then ``m |lambda|^2 > |c| |lambda| + k``,
+      contradicting ``m lambda^2 = -(c lambda + k)``; so ``|lambda| <= beta + w_max``.
+    * Lower: ``k > 0`` gives ``lambda != 0``, and ``mu = 1 / lambda`` solves
+      ``k mu^2 + c mu + m = 0``; the same argument gives ``|mu| <= |c|/k + sqrt(m/k)
+      = (|c|/m)(m/k) + sqrt(m/k) <= beta s^2 + s``.
+
+    Hence ``spread <= (beta + w_max)(beta s^2 + s)``, computed with the cheap upper bounds
+    ``||X||_2 <= ||X||_F`` and ``||Z||_2 <= sqrt(||Z||_1 ||Z||_inf)``, which only enlarge
+    it.  Rounding: Cholesky and triangular solves are backward stable (Higham, *Accuracy
+    and Stability of Numerical Algorithms*, Thms 10.3 and 8.5), so the computed bound is
+    that of matrices perturbed by a few ``n eps`` relative to the factors; the residual
+    ``||W V - I||_max <= 1e-8`` is checked a posteriori (V and W are computed
+    independently and must be inverses), and the factor 2 on the limit leaves room for
+    the remaining rounding (the Frobenius norms alone already exceed the spectral norms
+    they bound by up to sqrt(n)).  Where this does not certify a set, the eigenvalues
+    decide.  Everything is a few hundred element-wise operations on contiguous arrays
+    of the batch (the matrices laid out batch last), no LAPACK call per set: for 10^5
+    sets of the 4-DOF motorcycle about 1/20 of numpy's ``eigvals`` of the state matrices.
     """
     n = M.shape[-1]
     batch = M.shape[:-2]
     if n == 0:
         return np.zeros(batch, dtype=bool)
-    with np.errstate(all="ignore"):
-        finite = np.all(np.isfinite(M) & np.isfinite(C) & np.isfinite(K), axis=(-2, -1))
-        eye = np.eye(n)
-        safe = finite[..., None, None]
-        M, C, K = np.where(safe, M, eye), np.where(safe, C, 0.0), np.where(safe, K, eye)
-        try:
-            minv, kinv = np.linalg.inv(M), np.linalg.inv(K)
-        except np.linalg.LinAlgError:  # a singular item: let the eigenvalues decide all
-            return np.zeros(batch, dtype=bool)
+    M, C, K = (np.asarray(X, dtype=float).reshape(-1, n, n) for X in (M, C, K))
+    ok = np.empty(len(M), dtype=bool)
+    for start in range(0, len(M), _CHUNK):
+        part = slice(start, start + _CHUNK)
+        ok[part] = _certified_chunk(M[part], C[part], K[part])
+    return ok.reshape(batch)
 
-        def rows(X):
-            return np.abs(X).sum(axis=-1)
 
-        def exact(X, Xinv):
-            return np.max(np.abs(X @ Xinv - eye), axis=(-2, -1)) <= 1e-8
+def _certified_chunk(M, C, K):
+    """:func:`_certified` of a stack (N, n, n)."""
+    n = M.shape[-1]
+    with np.errstate(all="ignore"):  # overflow and NaN end as "not certified"
+        entries = [_entries(X) for X in (M, C, K)]
+        ok = _symmetric(entries[0]) & _symmetric(entries[1]) & _symmetric(entries[2])
+        M, C, K = entries
+        L_M, ok_m = _cholesky(M)
+        L_K, ok_k = _cholesky(K)
+        V = _solve_lower(L_M, L_K, triangular=True)
+        W = _solve_lower(L_K, L_M, triangular=True)
+        Z = _solve_lower(L_M, _transpose(_solve_lower(L_M, C)))
+        residual = 0.0
+        for i in range(n):
+            for j in range(i + 1):  # W V is lower triangular
+                entry = _dot([(W[i][k], V[k][j]) for k in range(j, i + 1)])
+                entry = 0.0 if entry is None else entry
+                residual = np.maximum(residual, np.abs(entry - (i == j)))
+        row = [sum(np.abs(z) for z in Z[i] if z is not None) for i in range(n)]
+        col = [sum(np.abs(Z[i][j]) for i in range(n) if Z[i][j] is not None) for j in range(n)]
+        beta = np.sqrt(_max(row) * _max(col))
+        w_max, s = (np.sqrt(sum(x * x for r in X for x in r if x is not None)) for X in (V, W))
+        bound = (beta + w_max) * (beta * s * s + s)
+        ok = ok & ok_m & ok_k & (residual <= 1e-8) & (bound <= MAX_RATE_SPREAD / 2)
+    return ok
 
-        norm_a = np.maximum(1.0, np.max(rows(minv @ K) + rows(minv @ C), axis=-1))
-        norm_ainv = np.maximum(1.0, np.max(rows(kinv @ C) + rows(kinv @ M), axis=-1))
-        bound = norm_a * norm_ainv
-        return finite & exact(M, minv) & exact(K, kinv) & (bound <= MAX_RATE_SPREAD / 2)
+
+# The certificate's linear algebra on "entry lists": X[i][j] is the array of entry (i, j)
+# over all sets (contiguous), or None where it is zero in every set, so the loops stream
+# through memory and skip the structural zeros (a diagonal mass matrix costs n roots).
+
+
+def _entries(X):
+    """A stack (..., n, n) as entry lists (each non-zero entry gathered into one contiguous
+    array: cheaper than transposing the whole stack)."""
+    n = X.shape[-1]
+    flat = np.asarray(X, dtype=float).reshape(-1, n, n)
+    nonzero = np.any(flat != 0, axis=0)
+    return [[np.ascontiguousarray(flat[:, i, j]) if nonzero[i, j] else None for j in range(n)]
+            for i in range(n)]
+
+
+def _symmetric(X):
+    """Where the matrix of entry lists ``X`` is exactly symmetric (True, or per set)."""
+    ok = True
+    for i in range(len(X)):
+        for j in range(i):
+            a, b = X[i][j], X[j][i]
+            if (a is None) != (b is None):
+                ok = ok & ((0.0 if a is None else a) == (0.0 if b is None else b))
+            elif a is not None and not np.array_equal(a, b):
+                ok = ok & (a == b)
+    return ok
+
+
+def _transpose(X):
+    return [list(r) for r in zip(*X, strict=True)]
+
+
+def _dot(pairs):
+    """``sum(a * b)`` over the pairs with neither factor None (None if no term remains)."""
+    total = None
+    for a, b in pairs:
+        if a is not None and b is not None:
+            total = a * b if total is None else total + a * b
+    return total
+
+
+def _max(arrays):
+    return np.max([np.zeros(()) if a is None or np.isscalar(a) and a == 0 else a
+                   for a in arrays], axis=0)
+
+
+def _cholesky(A):
+    """Lower Cholesky factors of entry lists, and where every pivot was positive (False for
+    an indefinite, singular or non-finite matrix)."""
+    n = len(A)
+    L = [[None] * n for _ in range(n)]
+    ok = True
+    for j in range(n):
+        square = _dot([(L[j][k], L[j][k]) for k in range(j)])
+        pivot = A[j][j] if square is None else (0.0 if A[j][j] is None else A[j][j]) - square
+        if pivot is None:
+            return L, False
+        ok = ok & (pivot > 0)
+        root = np.sqrt(np.where(pivot > 0, pivot, 1.0))
+        L[j][j], reciprocal = root, 1.0 / root
+        for i in range(j + 1, n):
+            L[i][j] = _minus_over(A[i][j], _dot([(L[i][k], L[j][k]) for k in range(j)]),
+                                  reciprocal)
+    return L, ok
+
+
+def _minus_over(b, subtract, reciprocal):
+    """``(b - subtract) * reciprocal`` with None for a zero ``b`` or ``subtract``."""
+    if subtract is None:
+        return None if b is None else b * reciprocal
+    return ((0.0 if b is None else b) - subtract) * reciprocal
+
+
+def _solve_lower(L, B, *, triangular=False):
+    """``L^-1 B`` by forward substitution on entry lists; ``triangular`` for a lower
+    triangular ``B`` (the result is lower triangular too: its zeros are skipped)."""
+    n = len(L)
+    reciprocal = [1.0 / L[i][i] for i in range(n)]
+    Y = [[None] * len(B[0]) for _ in range(n)]
+    for col in range(len(B[0])):
+        start = col if triangular else 0
+        for i in range(start, n):
+            Y[i][col] = _minus_over(B[i][col], _dot([(L[i][k], Y[k][col])
+                                                     for k in range(start, i)]), reciprocal[i])
+    return Y
 
 
 def _first_bad(mask):
@@ -209,7 +334,9 @@ def check_well_posed(numeric, *, what="the parameter set", values=None, referenc
     too_big = np.zeros(batch, dtype=bool)
     for X in arrays:
         X = np.asarray(X, dtype=float)
-        if X.size:
+        # the whole array first (two reductions, NaN propagates into them): only an array
+        # with an offending entry is searched set by set
+        if X.size and not (-MAX_ENTRY <= X.min() and X.max() <= MAX_ENTRY):
             with np.errstate(invalid="ignore"):
                 worst = np.max(np.abs(np.nan_to_num(X, nan=np.inf)), axis=(-2, -1))
             too_big |= np.broadcast_to(~(worst <= MAX_ENTRY), batch)
