@@ -20,6 +20,7 @@ import sympy as sp
 from references.inplane import OUTPUTS, PARAMS, SPORT, inplane_numeric, inplane_reference
 from references.test_inplane_reference import _geometry
 
+from motovert.errors import ParameterError
 from motovert.models import get_model
 from motovert.models.motorcycle_inplane import SETS, wheel_rates
 
@@ -170,3 +171,22 @@ def test_params_documents_every_key(bike):
     for key, spec in bike.schema.items():
         assert spec.unit and spec.description, key
     assert bike.schema["epsilon"].unit == "rad"
+
+
+def test_numeric_arrays_run_the_whole_set_geometry_check():
+    """numeric(**arrays) refuses a set the one-set path refuses, with the same message and
+    the set's index; the valid sets of the arrays evaluate as before."""
+    model = get_model("motorcycle_inplane")
+    with pytest.raises(ParameterError) as one:
+        model.params({**model.params().to_dict(), "x_G": 1.6})
+    with pytest.raises(ParameterError) as batch:
+        model.numeric(x_G=np.array([0.5, 0.6, 1.6, 2.0]))
+    assert str(batch.value) == f"{one.value} (set (2,) of the parameter arrays)"
+    with pytest.raises(ParameterError) as scalar:
+        model.numeric(x_G=1.6)
+    assert str(scalar.value) == str(one.value)
+    # two keys checked together: a swingarm eye beyond the arm only at the second set
+    with pytest.raises(ParameterError, match=r"d_B must lie on the swingarm.*set \(1, 0\)"):
+        model.numeric(d_B=np.array([[0.26], [0.9]]), x_G=np.array([0.7, 0.71]))
+    numeric = model.numeric(x_G=np.array([0.6, 0.7]))
+    assert numeric.M.shape[:1] == (2,)

@@ -2,8 +2,7 @@
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 from pathlib import Path
 
 import numpy as np
@@ -22,19 +21,59 @@ __all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY", "acceleration_of", "out
 STANDARD_GRAVITY = 9.80665
 
 
-@dataclass(frozen=True)
 class Output:
-    """A named output signal: an expression of the plain signal symbols, its unit, its meaning."""
+    """A named output signal: an expression of the plain signal symbols, its unit, its meaning.
 
-    name: str
-    expr: object
-    unit: str
-    description: str
+    Parameters
+    ----------
+    name, unit, description : str
+    expr : sympy.Expr, str or callable
+        The exact expression (text goes through the whitelist parser), or a function of no
+        arguments that builds it on first use of :attr:`expr`.
+    source : (str, str), optional
+        ``(kind, key)`` when the output is an across or through variable of an edge or the
+        height of a node (``kind`` ``"across"``, ``"through"`` or ``"height"``): its linear
+        rows are then assembled from the graph's structure, and the exact expression is
+        never needed by the linear analyses.
+    """
 
-    def __post_init__(self):
+    __slots__ = ("name", "unit", "description", "source", "_expr", "_make")
+
+    def __init__(self, name, expr, unit, description, *, source=None):
+        for attr, value in (("name", name), ("unit", unit), ("description", description),
+                            ("source", source), ("_expr", None), ("_make", None)):
+            object.__setattr__(self, attr, value)
+        if callable(expr) and not isinstance(expr, (sp.Basic, str)):
+            object.__setattr__(self, "_make", expr)
+        else:
+            object.__setattr__(self, "_expr", self._parse(expr))
+
+    def _parse(self, expr):
         # Text goes through the whitelist parser, never sympify (see motovert.graph.expressions).
-        object.__setattr__(self, "expr", as_expression(self.expr, where=f"output {self.name!r}",
-                                                       error=InputError))
+        return as_expression(expr, where=f"output {self.name!r}", error=InputError)
+
+    @property
+    def expr(self):
+        """The exact expression (sympy), built on first use when given as a function."""
+        if self._expr is None:
+            object.__setattr__(self, "_expr", self._parse(self._make()))
+        return self._expr
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"Output is immutable (cannot set {name!r})")
+
+    def __eq__(self, other):
+        if not isinstance(other, Output):
+            return NotImplemented
+        return (self.name, self.unit, self.description, self.expr) == \
+            (other.name, other.unit, other.description, other.expr)
+
+    def __hash__(self):
+        return hash((self.name, self.unit, self.description))
+
+    def __repr__(self):
+        return (f"Output(name={self.name!r}, expr={self.expr!r}, unit={self.unit!r}, "
+                f"description={self.description!r})")
 
 
 def output_table(model, rows):
@@ -43,14 +82,29 @@ def output_table(model, rows):
     ``source`` says where the expression stands in the model's equations: ``"signal"`` a
     coordinate or its acceleration (``key`` e.g. ``"z_s"`` or ``"z_s_ddot"``), ``"height"``
     a node's vertical displacement, ``"across"`` and ``"through"`` an element's deflection
-    and force.
+    and force.  The exact expressions of the last three are built only when asked for
+    (the linear rows come from the graph's structure).
     """
     eom = model.eom
     signals = {x.name: x for x in [*eom.signals.q, *eom.signals.qdd]}
-    where = {"signal": signals, "height": eom.height, "across": eom.across,
-             "through": eom.through}
-    return [Output(name, where[source][key], unit, description)
-            for name, source, key, unit, description in rows]
+    out = []
+    for name, source, key, unit, description in rows:
+        if source == "signal":
+            out.append(Output(name, signals[key], unit, description))
+        else:
+            if key not in getattr(eom, _KEYS[source]):
+                raise KeyError(key)
+            out.append(Output(name, partial(_exact, eom, source, key), unit, description,
+                              source=(source, key)))
+    return out
+
+
+#: Where output_table finds the names of each source (without building any expression).
+_KEYS = {"height": "nodes", "across": "edge_names", "through": "edge_names"}
+
+
+def _exact(eom, source, key):
+    return getattr(eom, source)[key]
 
 
 def _exists(path):
@@ -256,11 +310,33 @@ class VehicleModel:
             if bad.any():
                 spec.check(key, float(flat[np.argmax(bad)]))
             values[key] = arr
+        if arrays and self.schema.check is not None:
+            self._check_sets(values, list(arrays))
         with np.errstate(over="ignore", invalid="ignore"):  # inf/nan refused just below
             numeric = self.linear.evaluate(values)
         check_well_posed(numeric, what=f"{self.name} parameter set {pset.name!r}",
                          values=values, reference=self.default_values, schema=self.schema)
         return numeric
+
+    def _check_sets(self, values, keys):
+        """The schema's whole-set check (e.g. a geometry that makes no bike) on every set of
+        the override arrays, as :class:`ParameterSet` runs it on one set: the first set
+        that fails raises its message, with the set's index."""
+        try:
+            shape = np.broadcast_shapes(*(np.shape(values[k]) for k in keys))
+        except ValueError:  # evaluate names the shapes that do not broadcast
+            return
+        columns = np.stack([np.broadcast_to(values[k], shape).ravel() for k in keys], axis=-1)
+        rows, first = np.unique(columns, axis=0, return_index=True)  # each distinct set once
+        fixed = {k: values[k] for k in self.schema}
+        for i in np.argsort(first):
+            one = {**fixed, **{k: float(v) for k, v in zip(keys, rows[i], strict=True)}}
+            try:
+                self.schema.check(one)
+            except ParameterError as error:
+                index = tuple(int(j) for j in np.unravel_index(first[i], shape))
+                where = f" (set {index} of the parameter arrays)" if shape else ""
+                raise ParameterError(f"{error}{where}") from None
 
     @cached_property
     def default_values(self):
@@ -303,7 +379,12 @@ class VehicleModel:
 
     @cached_property
     def _output_function(self):
-        return self.linear.output_function([o.expr for o in self.outputs.values()])
+        outputs = list(self.outputs.values())
+        if getattr(self.linear, "output_sources", False):  # rows of sources from the structure
+            return self.linear.output_function(
+                [None if o.source else o.expr for o in outputs],
+                sources=[o.source for o in outputs])
+        return self.linear.output_function([o.expr for o in outputs])
 
     def output_maps(self, numeric):
         """Linearised output rows for a numeric model: dict of arrays (..., n_out, n_signal).
