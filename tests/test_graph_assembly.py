@@ -202,3 +202,36 @@ def test_model_output_maps_equal_symbolic_jacobians(name):
     model = get_model(name)
     exprs = [o.expr for o in model.outputs.values()]
     _compare_output_routes(model.linear, exprs, model.values())
+
+
+def _vertical_models():
+    from pathlib import Path
+
+    from motovert.models import MODELS
+
+    for name in MODELS:
+        model = get_model(name)
+        if not getattr(model.graph, "planar", False):
+            yield name, model
+    yield "bounce_pitch.toml", get_model(Path(__file__).parent / "data" / "bounce_pitch.toml")
+
+
+@pytest.mark.parametrize("label,model", list(_vertical_models()),
+                         ids=lambda x: x if isinstance(x, str) else "")
+def test_output_rows_from_the_structure_equal_the_full_formulation_symbolically(label, model):
+    """Every edge's across and through variable and every node's height: the rows assembled
+    from the structure (``output_rows``, no expression built) against the symbolic
+    Jacobians of the exact expressions of ``formulate`` (``output``), decided by expand and
+    cancel; and each model output that names a source uses exactly those rows."""
+    linear, eom = model.linear, model.eom
+    cases = [("across", n) for n in eom.across] + [("through", n) for n in eom.through]
+    cases += [("height", n) for n in eom.height]
+    for kind, name in cases:
+        assembled = linear.output_rows(kind, name)
+        full = linear.output(getattr(eom, kind)[name])
+        for key, row in full.items():
+            assert assembled[key].shape == row.shape, (label, kind, name, key)
+            assert _exact(assembled[key] - row).is_zero_matrix, (label, kind, name, key)
+    for output in model.outputs.values():
+        if output.source is not None:
+            assert output.expr == getattr(eom, output.source[0])[output.source[1]]

@@ -387,20 +387,26 @@ class LinearStructure(ParameterSymbols):
         rest at ``q``: a chord's ``g = F0 - k x - c x' - m x''`` with ``x = B x_b``
         gives rows ``-k A, -c A, -m A`` (``A = B J`` at ``q``), a branch's cutset force
         ``-B^T`` of the chords' rows, a node's height the path sum of branch rows.
+
+        With ``q=None`` the rows are symbolic, at the reference configuration q = 0:
+        ``constants`` is then :meth:`constants` (sympy) and each row an object array of
+        sympy expressions (see :meth:`symbolic_rows`).
         """
         program = self._program
-        shape = np.broadcast_shapes(constants.shape[:-1], q.shape[:-1])
+        symbolic = q is None
+        shape = () if symbolic else np.broadcast_shapes(constants.shape[:-1], q.shape[:-1])
         widths = {"q": self.n, "qd": self.n, "qdd": self.n, "road": self.n_road,
                   "road_vel": self.n_road, "force": self.n_force}
-        cols = list(np.moveaxis(constants, -1, 0))
+        cols = list(constants) if symbolic else list(np.moveaxis(constants, -1, 0))
         zero = list(zero) or [False] * len(cols)
 
         def new():
-            return {key: np.zeros(shape + (w,)) for key, w in widths.items()}
+            return {key: np.zeros(shape + (w,), dtype=object if symbolic else float)
+                    for key, w in widths.items()}
 
-        def add(into, rows, factor):
+        def add(into, rows, factor):  # factor: an integer sign
             for key, row in rows.items():
-                into[key] += factor * row if not np.isscalar(factor) or factor != 1 else row
+                into[key] += row if factor == 1 else factor * row
 
         start = 4 * len(self.chords) + 4 * len(program["coords"]) + len(self.bodies)
         branch = []
@@ -408,14 +414,14 @@ class LinearStructure(ParameterSymbols):
         for j, (kind, i, _) in enumerate(self.branches):
             rows = new()
             if kind == "coord":
-                rows["q"][..., i] = 1.0
+                rows["q"][..., i] = 1
             elif kind == "road":
-                rows["road"][..., i] = 1.0
-            else:
+                rows["road"][..., i] = 1
+            else:  # the arm's lever x0 cos(theta) - z0 sin(theta), x0 at theta = 0
                 a = arm_at[j]
                 x0, z0 = cols[start + 2 * a], cols[start + 2 * a + 1]
-                theta = q[..., i]
-                rows["q"][..., i] = x0 * np.cos(theta) - z0 * np.sin(theta)
+                rows["q"][..., i] = x0 if symbolic else \
+                    x0 * np.cos(q[..., i]) - z0 * np.sin(q[..., i])
             branch.append(rows)
         out = {}
         for j, name in enumerate(self.branch_names):
@@ -424,11 +430,11 @@ class LinearStructure(ParameterSymbols):
         for c, (edge, row, u) in enumerate(self.chords):
             x = new()
             for j, sign in row:
-                add(x, branch[j], float(sign))
+                add(x, branch[j], sign)
             out[("across", edge.name)] = x
             g = new()
             if u is not None:
-                g["force"][..., u] = 1.0
+                g["force"][..., u] = 1
             m, cc, k = (None if zero[4 * c + p] else cols[4 * c + p] for p in range(3))
             for value, source, target in ((k, "q", "q"), (cc, "q", "qd"), (m, "q", "qdd"),
                                           (k, "road", "road"), (cc, "road", "road_vel")):
@@ -437,12 +443,20 @@ class LinearStructure(ParameterSymbols):
                         value * x[source]
             out[("through", edge.name)] = g
             for j, sign in row:
-                add(cut[j], g, -float(sign))
+                add(cut[j], g, -sign)
         for j, name in enumerate(self.branch_names):
             out[("through", name)] = cut[j]
         for node, path in self.paths:
             h = new()
             for j, sign in path:
-                add(h, branch[j], float(sign))
+                add(h, branch[j], sign)
             out[("height", node)] = h
         return out
+
+    def symbolic_rows(self, sub):
+        """:meth:`linear_rows` at the reference configuration in sympy, ``sub`` applied:
+        {(kind, name): {signal group: sympy row Matrix (1, group size)}}."""
+        constants = self.constants(sub)
+        rows = self.linear_rows(constants, None, [e == 0 for e in constants])
+        return {key: {group: sp.Matrix(1, len(row), [sp.expand(e) for e in row])
+                      for group, row in value.items()} for key, value in rows.items()}

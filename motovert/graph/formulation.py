@@ -108,8 +108,11 @@ class EquationsOfMotion:
     """
 
     def __init__(self, graph, tree, coordinates, signals, plain, structure, build,
-                 substitution=None):
+                 substitution=None, balanced=False):
         self.graph = graph
+        #: True when the substitution holds :func:`solve_preloads`' solution of these very
+        #: equations: the reference configuration is then the static equilibrium.
+        self.balanced = balanced
         self.tree = tree
         self.coordinates = coordinates
         self.signals = signals
@@ -161,14 +164,26 @@ class EquationsOfMotion:
         """Every node's height [m] (dict of sympy expressions)."""
         return self._kinematics["height"]
 
+    @property
+    def nodes(self):
+        """The names of the graph's nodes (the keys of :attr:`height`, none built)."""
+        return list(self.graph.nodes)
+
+    @property
+    def edge_names(self):
+        """The names of the graph's edges (the keys of :attr:`across` and :attr:`through`)."""
+        return [e.name for e in self.graph.edges]
+
     def substitute(self, mapping):
         """A copy with parameter symbols replaced, e.g. by :func:`solve_preloads`' result."""
         new = {sp.sympify(k): sp.sympify(v) for k, v in mapping.items()}
         # one simultaneous replacement equal to the old one followed by the new one
         combined = {k: v.xreplace(new) for k, v in self.substitution.items()}
         combined |= {k: v for k, v in new.items() if k not in combined}
+        balances = getattr(mapping, "balances", None)
+        balanced = self.balanced or (balances is not None and balances(self))
         return type(self)(self.graph, self.tree, self.coordinates, self.signals,
-                          self._plain_fn, self.structure, self._build, combined)
+                          self._plain_fn, self.structure, self._build, combined, balanced)
 
     # -- the nonlinear form ---------------------------------------------------------------
     @property

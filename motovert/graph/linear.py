@@ -13,6 +13,7 @@ functions lambdified once per model, and linearises about the *numerically*
 solved static equilibrium, so graphs without balancing preloads are exact too.
 """
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -187,13 +188,35 @@ class LinearModel:
         return {key: self._at(expr.jacobian(getattr(s, key)), point) if getattr(s, key)
                 else sp.zeros(1, 0) for key in ("q", "qd", "qdd", "road", "road_vel", "force")}
 
-    def output_function(self, exprs):
+    #: :meth:`output_function` takes ``sources`` (rows assembled from the structure).
+    output_sources = True
+
+    @cached_property
+    def _structure_rows(self):
+        return self.eom.structure.symbolic_rows(self.eom.substitution)
+
+    def output_rows(self, kind, name):
+        """The rows of :meth:`output` for an edge's across (``kind="across"``) or through
+        variable (``"through"``) or a node's height (``"height"``), assembled from the
+        graph's structure at the reference configuration, without the exact expression:
+        a dict of sympy row matrices keyed ``q, qd, qdd, road, road_vel, force``."""
+        try:
+            return dict(self._structure_rows[(kind, name)])
+        except KeyError:
+            raise GraphError(f"no {kind} variable {name!r} in the graph") from None
+
+    def output_function(self, exprs, sources=None):
         """Lambdify the linearised rows of many output expressions once.
 
         Parameters
         ----------
         exprs : list of sympy.Expr
-            Outputs in the plain signal symbols (``eom.signals``).
+            Outputs in the plain signal symbols (``eom.signals``); None where a source is
+            given.
+        sources : list of (str, str) or None, optional
+            Per output, ``(kind, name)`` if it is the across or through variable of an edge
+            or the height of a node (``kind`` ``"across"``, ``"through"``, ``"height"``):
+            its rows are then assembled from the structure without its expression.
 
         Returns
         -------
@@ -204,20 +227,22 @@ class LinearModel:
         """
         s = self.eom.signals
         keys = ("q", "qd", "qdd", "road", "road_vel", "force")
-        exprs = [sp.sympify(e) for e in exprs]
+        sources = list(sources) if sources is not None else [None] * len(exprs)
+        exprs = [None if e is None else sp.sympify(e) for e in exprs]
         # Outputs that are an edge's across or through variable, a node's height or a
         # signal are linearised from the structure (numerically, no symbolic Jacobian);
         # any other expression symbolically, below.
-        known = {}
-        for kind in ("height", "through", "across"):
-            for name, e in getattr(self.eom, kind).items():
-                known[sp.sympify(e)] = (kind, name)
-        for key in keys:
-            for i, x in enumerate(getattr(s, key)):
-                known[x] = (key, i)
-        direct = {r: known[e] for r, e in enumerate(exprs) if e in known}
+        known = {x: (key, i) for key in keys for i, x in enumerate(getattr(s, key))}
+        direct = {r: tuple(src) for r, src in enumerate(sources) if src is not None}
+        direct |= {r: known[e] for r, e in enumerate(exprs) if r not in direct and e in known}
+        if len(direct) < len(exprs):  # match the rest against the exact kinematics
+            for kind in ("height", "through", "across"):
+                for name, e in getattr(self.eom, kind).items():
+                    known.setdefault(sp.sympify(e), (kind, name))
+            direct |= {r: known[e] for r, e in enumerate(exprs) if r not in direct and e in known}
         general = [r for r in range(len(exprs)) if r not in direct]
-        symbolic = self._symbolic_output_function([exprs[r] for r in general])
+        symbolic = self._symbolic_output_function([exprs[r] for r in general]) \
+            if general else None
         structure = self.eom.structure
 
         def evaluate(numeric):
@@ -326,7 +351,7 @@ class LinearModel:
             "zero": [e == 0 for e in constants],
             "checks": (checks, numeric_function(params, [c[0] for c in checks])
                        if checks else None),
-            "balanced": structure.balanced(self.eom.substitution)
+            "balanced": True if self.eom.balanced else structure.balanced(self.eom.substitution)
             if hasattr(structure, "balanced") else
             all(_is_zero(r) for r in structure.symbolic(self.eom.substitution,
                                                           static=True)["static"]),
@@ -489,10 +514,11 @@ def numeric_function(args, exprs):
         if not symbolic:
             return out
         if not shape and len(symbolic) <= _SUBSTITUTE_LIMIT and not compiled:
-            # one parameter set: substituting the numbers is quicker than compiling
-            rule = {a: sp.Float(float(v)) for a, v in zip(args, values, strict=True)}
+            # one parameter set: walking the small trees in floats is quicker than compiling
+            # (and than sympy's substitution, which would build Float expressions)
+            rule = {a: float(v) for a, v in zip(args, values, strict=True)}
             for i, e in symbolic:
-                out[i] = float(e.xreplace(rule))
+                out[i] = _float_value(e, rule)
             return out
         if not compiled:
             compiled.append(_compile(args, [e for _, e in symbolic]))
@@ -501,6 +527,40 @@ def numeric_function(args, exprs):
         return out
 
     return evaluate
+
+
+_MATH = {sp.sin: math.sin, sp.cos: math.cos, sp.tan: math.tan, sp.exp: math.exp,
+         sp.log: math.log, sp.sqrt: math.sqrt, sp.atan: math.atan, sp.asin: math.asin,
+         sp.acos: math.acos, sp.Abs: abs}
+
+
+def _float_value(expr, values):
+    """``float(expr)`` at ``values`` {symbol: float} by walking the tree in floats; anything
+    the walk does not cover (or a complex or failing step) is left to sympy's substitution."""
+    try:
+        value = _walk(expr, values)
+        if isinstance(value, float):
+            return value
+    except (KeyError, ValueError, ArithmeticError):
+        pass
+    return float(expr.xreplace({a: sp.Float(v) for a, v in values.items()}))
+
+
+def _walk(expr, values):
+    if expr.is_Symbol:
+        return values[expr]
+    if expr.is_Number:
+        return float(expr)
+    args = [_walk(a, values) for a in expr.args]
+    if expr.is_Add:
+        return float(sum(args))
+    if expr.is_Mul:
+        return float(math.prod(args))
+    if expr.is_Pow:
+        return args[0] ** args[1]  # complex for a negative base: refused by the caller
+    if expr.func in _MATH and len(args) == 1:
+        return float(_MATH[expr.func](args[0]))
+    raise KeyError(expr.func)
 
 
 def _compile(args, exprs):

@@ -347,6 +347,8 @@ class PlanarLinearModel(LinearModel):
     proper static state: lengths away from zero, levers away from vertical).
     """
 
+    output_sources = False  # rows only from the expressions (complex steps)
+
     def output_function(self, exprs):
         s = self.eom.signals
         keys = ("q", "qd", "qdd", "road", "road_vel", "force")

@@ -59,7 +59,28 @@ def solve_preloads(eom, preloads):
                          "springs or tyres") from None
     solution = _solve_linear(A, rhs, unknowns, names)
     back = static.get("back")
-    return {k: v.xreplace(back) for k, v in solution.items()} if back else solution
+    if back:
+        return {k: v.xreplace(back) for k, v in solution.items()}
+    return Preloads(solution, eom)
+
+
+class Preloads(dict):
+    """The solved preloads ``{symbol: expr}``, remembering the equations they balance.
+
+    The static equations are linear in the preloads, ``A P = rhs``, and the solution
+    satisfies every one of them exactly (the pivot rows by construction, the others
+    checked to cancel), so substituting it into the same equations makes the static
+    residual identically zero: :meth:`EquationsOfMotion.substitute` marks the result
+    balanced, and no symbolic zero test is needed later.
+    """
+
+    def __init__(self, solution, eom):
+        super().__init__(solution)
+        self.structure, self.substitution = eom.structure, dict(eom.substitution)
+
+    def balances(self, eom):
+        """Whether these preloads were solved for ``eom``'s static equations (unchanged)."""
+        return self.structure is eom.structure and self.substitution == eom.substitution
 
 
 def _solve_linear(A, rhs, unknowns, names):
