@@ -102,3 +102,13 @@ def test_certificate_with_structural_zeros():
     lo, hi = rate_spread(numeric.M, numeric.C, numeric.K)
     assert hi / lo < MAX_RATE_SPREAD / 2
     assert _certified(numeric.M, numeric.C, numeric.K)
+
+
+def test_certificate_with_a_zero_row_of_damping():
+    """A coordinate without damping (a zero row and column of C) is still certified."""
+    model = get_model("motorcycle")
+    numeric = model.linear.evaluate(model.values())
+    C = np.array(numeric.C)
+    C[1, :] = C[:, 1] = 0.0
+    lo, hi = rate_spread(numeric.M, C, numeric.K)
+    assert hi / lo < MAX_RATE_SPREAD / 2 and _certified(numeric.M, C, numeric.K)

@@ -224,8 +224,11 @@ def _dot(pairs):
 
 
 def _max(arrays):
-    return np.max([np.zeros(()) if a is None or np.isscalar(a) and a == 0 else a
-                   for a in arrays], axis=0)
+    """Element-wise maximum of arrays and zeros (a row of structural zeros sums to 0)."""
+    out = 0.0
+    for a in arrays:
+        out = np.maximum(out, a)
+    return out
 
 
 def _cholesky(A):
