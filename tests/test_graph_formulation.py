@@ -452,3 +452,29 @@ def test_raised_arm_adds_geometric_stiffness_of_the_preload(spring_below):
     assert _exact(linear.M - sp.diag(m, inertia)) == sp.zeros(2)
     assert _exact(linear.C - c * sp.Matrix([[1, x0], [x0, x0**2]])) == sp.zeros(2)
 
+
+
+def test_chain_preloads_are_the_weights_above_each_spring():
+    """A chain of masses on springs: spring i carries every weight above it, the closed form
+    F_i = g (m_i + ... + m_N); the sums are the very Add sympy builds from the terms
+    (structural equality), and a random linear solve of the same statics agrees."""
+    n = 12
+    graph = LinearGraph("Q", nodes=["R", *(f"A{i}" for i in range(1, n + 1))])
+    graph.add(MotionDriver("N", "Q", "R", input="r"))
+    g, below, preloads = sp.Symbol("g"), "R", []
+    for i in range(1, n + 1):
+        m, F = sp.Symbol(f"m_{i}"), sp.Symbol(f"F_{i}")
+        graph.add(Mass(f"M{i}", "Q", f"A{i}", m=m, coordinate=f"z_{i}"))
+        graph.add(Spring(f"K{i}", below, f"A{i}", k=sp.Symbol(f"k_{i}"), preload=F))
+        graph.add(ForceDriver(f"W{i}", "Q", f"A{i}", value=-m * g))
+        below = f"A{i}"
+        preloads.append(F)
+    solution = solve_preloads(formulate(graph), preloads)
+    for i, F in enumerate(preloads, start=1):
+        closed = sp.Add(*[g * sp.Symbol(f"m_{j}") for j in range(i, n + 1)])
+        assert solution[F] == closed  # structurally the Add of the terms
+    # and sympy's own solve of the static equations (hand-written: F_i - F_{i+1} = m_i g)
+    eqs = [preloads[i] - (preloads[i + 1] if i + 1 < n else 0) - sp.Symbol(f"m_{i + 1}") * g
+           for i in range(n)]
+    (reference,) = sp.linsolve(eqs, preloads)
+    assert all(sp.expand(solution[F] - r) == 0 for F, r in zip(preloads, reference, strict=True))

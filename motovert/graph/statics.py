@@ -7,6 +7,7 @@ compression forces from the static cutset equations, so that q = 0 is the
 static equilibrium and the linearisation about it is exact.
 """
 
+from collections import Counter
 from collections.abc import Iterable
 
 import sympy as sp
@@ -87,35 +88,127 @@ def _solve_linear(A, rhs, unknowns, names):
     """Solve ``A x = rhs`` exactly, ``A`` holding only geometry (lever arms, signs).
 
     The elimination runs over the domain of ``A`` alone (integers, or rational functions
-    of the lever arms), sparse; ``rhs`` (the weights) is then combined with the reduced
-    rows' multipliers.  No generic simplification of big expressions is needed.
+    of the lever arms), sparse: each unknown is a combination ``sum_j w_j rhs_j`` of the
+    right-hand sides (the weights), whose multipliers ``w`` come from back-substitution
+    where the equations can be ordered triangular (a tree of springs: each spring's
+    equation adds one unknown), else from the reduced row echelon form of ``[A | I]``.
+    No generic simplification of big expressions is needed.
     """
     n_eq, n_unknown = A.shape
     if n_unknown == 0:
         return {}
     dA = DomainMatrix.from_Matrix(A).to_field()
     domain = dA.domain
-    augmented = dA.hstack(DomainMatrix.eye(n_eq, domain))
+    found = _triangular_multipliers(dA.to_sdm(), n_unknown, domain) if n_eq == n_unknown \
+        else None
+    solution, extra = found if found is not None else _rref_multipliers(dA, names)
+    rhs = list(rhs)
+    one = domain.one
+    rank = _canonical_rank(rhs)
+    nonzero = [r != 0 for r in rhs]
+
+    def combine(weights):
+        entries = [(j, v) for j, v in weights.items() if nonzero[j]]
+        if rank is not None and all(v == one for _, v in entries):
+            # a plain sum of distinct terms: their canonical order is known, so the sum is
+            # built as sympy's Add would build it, without sorting it again
+            terms = [rhs[j] for j in sorted((j for j, _ in entries), key=rank.__getitem__)]
+            return terms[0] if len(terms) == 1 else sp.Add._from_args(terms) if terms else \
+                sp.Integer(0)
+        return sp.Add(*[rhs[j] if v == one else domain.to_sympy(v) * rhs[j]
+                        for j, v in entries])
+
+    for weights in extra:
+        if sp.cancel(sp.expand(combine(weights))) != 0:
+            raise GraphError(f"no preloads {names} balance the static loads at the reference "
+                             "configuration")
+    return {u: combine(weights) for u, weights in zip(unknowns, solution, strict=True)}
+
+
+def _rref_multipliers(dA, names):
+    """Per unknown its multipliers {equation: w}, and those of the equations left over
+    (they must combine to zero), from the reduced row echelon form of ``[A | I]``."""
+    n_eq, n_unknown = dA.shape
+    augmented = dA.hstack(DomainMatrix.eye(n_eq, dA.domain))
     reduced, pivots = augmented.rref()
     pivots = [p for p in pivots if p < n_unknown]
     if len(pivots) < n_unknown:
         raise GraphError(f"the preloads {names} are statically indeterminate: the static "
                          "equations do not fix them")
     rows = reduced.to_sdm()
-    rhs = list(rhs)
 
-    one = domain.one
+    def weights(row):
+        return {j - n_unknown: v for j, v in rows.get(row, {}).items() if j >= n_unknown}
 
-    def combine(row):
-        return sp.Add(*[rhs[j - n_unknown] if v == one else domain.to_sympy(v) * rhs[j - n_unknown]
-                        for j, v in rows.get(row, {}).items()
-                        if j >= n_unknown and rhs[j - n_unknown] != 0])
+    by_unknown = dict(zip(pivots, range(len(pivots)), strict=True))
+    return ([weights(by_unknown[p]) for p in range(n_unknown)],
+            [weights(row) for row in range(len(pivots), n_eq)])
 
-    for row in range(len(pivots), n_eq):
-        if sp.cancel(sp.expand(combine(row))) != 0:
-            raise GraphError(f"no preloads {names} balance the static loads at the reference "
-                             "configuration")
-    return {unknowns[p]: combine(row) for row, p in enumerate(pivots)}
+
+def _triangular_multipliers(rows, n, domain):
+    """The multipliers of a square system whose equations can be ordered so that each adds
+    one unknown (back-substitution), or None when they cannot.
+
+    ``rows`` is the sparse ``A`` ({equation: {unknown: coefficient}}).  An equation with a
+    single unknown not yet solved gives it: ``x_u = (rhs_e - sum_w A_ew x_w) / A_eu``, so
+    its multipliers are ``(e_e - sum_w A_ew w(x_w)) / A_eu``.
+    """
+    if len(rows) < n:
+        return None
+    containing = {}
+    for e, row in rows.items():
+        for u in row:
+            containing.setdefault(u, []).append(e)
+    left = {e: len(row) for e, row in rows.items()}
+    ready = [e for e, count in left.items() if count == 1]
+    solved, zero = {}, domain.zero
+    while ready:
+        e = ready.pop()
+        open_ = [u for u in rows[e] if u not in solved]
+        if len(open_) != 1:
+            continue
+        u = open_[0]
+        weights = {e: domain.one}
+        for w, a in rows[e].items():
+            if w != u:
+                minus = a == -domain.one  # the common case: a sign, no product needed
+                for j, v in solved[w].items():
+                    weights[j] = weights.get(j, zero) + (v if minus else -a * v)
+        pivot = rows[e][u]
+        solved[u] = {j: v if pivot == domain.one else domain.quo(v, pivot)
+                     for j, v in weights.items() if v != zero}
+        for other in containing[u]:
+            left[other] -= 1
+            if left[other] == 1:
+                ready.append(other)
+    if len(solved) < n:
+        return None
+    return [solved[u] for u in range(n)], []
+
+
+def _canonical_rank(terms):
+    """Each term's place in sympy's canonical order of an Add's arguments, or None.
+
+    Preloads are mostly sums of weights with unit coefficients (a spring carries every
+    weight above it): a chain of N masses gives N sums of up to N terms.  Built by ``Add``
+    each sum sorts its terms again (Basic.compare, slow); ranking the distinct terms once
+    lets each sum be assembled directly in that order, which is exactly the Add that
+    ``Add(*terms)`` returns when no two terms combine: hence the conditions (commutative,
+    no numbers, sums or orders among them, distinct once their numeric coefficients are
+    taken off).  None when they do not hold: the sums are then built by ``Add``.
+    """
+    plain = [t for t in terms if t != 0]
+    if not plain or any(not t.is_commutative or t.is_Add or t.is_Number or t.is_Order
+                        for t in plain):
+        return None
+    if len({t.as_coeff_Mul()[1] for t in plain}) < len(plain):
+        return None
+    from sympy.core.add import _addsort
+
+    order = list(dict.fromkeys(plain))
+    _addsort(order)
+    place = {t: i for i, t in enumerate(order)}
+    return [place.get(t, -1) for t in terms]
 
 
 def _check_unknowns(preloads):
@@ -127,7 +220,7 @@ def _check_unknowns(preloads):
     bad = [u for u in unknowns if not isinstance(u, sp.Symbol)]
     if bad:
         raise GraphError(f"preloads must be sympy symbols (forces [N]), got {bad[0]!r:.60}")
-    twice = sorted({u.name for u in unknowns if unknowns.count(u) > 1})
+    twice = sorted({u.name for u, n in Counter(unknowns).items() if n > 1})
     if twice:
         raise GraphError(f"preload symbol(s) {', '.join(twice)} given twice")
     return unknowns
