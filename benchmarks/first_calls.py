@@ -16,10 +16,12 @@ Rows (ratio = motovert / baseline; the goal of each in brackets):
 2. **cold start** (<= 1.5): wall time of ``python -m motovert.cli modes --json`` against
    ``python -c "import numpy, sympy"``, each a fresh interpreter.
 3. **numeric() over 10^5 parameter sets** (<= 1.5): ``VehicleModel.numeric`` with an array
-   of 10^5 front spring stiffnesses (validated, then evaluated) against
-   ``LinearModel.evaluate`` on the same values.
+   of 10^5 front spring stiffnesses (validated, evaluated, then the double-precision rule
+   of ``motovert.models.conditioning``) against ``LinearModel.evaluate`` on the same
+   values; CPU time, the two sides interleaved.
 
-Each timing is the best of ``--repeat`` runs (fresh processes for rows 1 and 2).
+Each timing is the best of ``--repeat`` runs (fresh processes for rows 1 and 2, the two
+sides of every row interleaved so they see the same load).
 """
 
 import argparse
@@ -79,12 +81,12 @@ def _script_times(source):
 
 def first_frequency_response(repeat=5, outputs=OUTPUTS, n_freq=N_FREQ):
     """Best first-call and warm times [s] of both sides: dict with ``ours``, ``theirs``."""
-    result = {}
-    for key, source in (("ours", _OURS), ("theirs", _THEIRS)):
-        runs = [_script_times(source.format(n=n_freq, outputs=list(outputs)))
-                for _ in range(repeat)]
-        result[key] = (min(r[0] for r in runs), min(min(r[1:]) for r in runs))
-    return result
+    runs = {"ours": [], "theirs": []}
+    for _ in range(repeat):  # interleaved, so both sides see the same load
+        for key, source in (("ours", _OURS), ("theirs", _THEIRS)):
+            runs[key].append(_script_times(source.format(n=n_freq, outputs=list(outputs))))
+    return {key: (min(r[0] for r in rs), min(min(r[1:]) for r in rs))
+            for key, rs in runs.items()}
 
 
 def _wall(command):
@@ -110,16 +112,14 @@ def numeric_many(repeat=5, n_sets=100_000):
     model = get_model("motorcycle")
     k = np.linspace(1.0e4, 3.0e4, n_sets)
     values = {**model.values(), "k_sf": k}
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
+    times, base = [], []
+    for _ in range(repeat):  # interleaved; CPU time (numpy here runs one thread)
+        t0 = time.process_time()
         model.numeric(k_sf=k)
-        times.append(time.perf_counter() - t0)
-    base = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
+        times.append(time.process_time() - t0)
+        t0 = time.process_time()
         model.linear.evaluate(values)
-        base.append(time.perf_counter() - t0)
+        base.append(time.process_time() - t0)
     return {"ours": (times[0], min(times)), "theirs": min(base), "n_sets": n_sets}
 
 

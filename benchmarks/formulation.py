@@ -23,7 +23,9 @@ sympy's lazy imports and motovert's first-use set-up); *best* is the best of the
 ``--repeat`` (default 5) runs.  Ratios are motovert / mechanics (< 1: motovert faster);
 the growth exponent is the log-log slope of motovert's best times between chain sizes.
 Mechanics sides run up to ``--mechanics-max`` (default 32: Kane takes minutes beyond).
-The sides' matrices are checked equal (outside the timing).
+The sides' matrices are checked equal (outside the timing).  Times are the CPU time of
+the process (``time.process_time``: every side is single-threaded sympy, and CPU time is
+far steadier than wall time on a machine other jobs share).
 """
 
 import argparse
@@ -341,18 +343,18 @@ def same_matrices(a, b):
 
 def timings(fn, repeats):
     """(first [s], best [s], last result) of ``repeats`` calls of ``fn()``, sympy's cache
-    cleared before each; ``first`` is the first call's time (included in ``best``)."""
+    cleared before each; ``first`` is the first call's CPU time (included in ``best``)."""
     times, result = [], None
     for _ in range(repeats):
         clear_cache()
-        start = time.perf_counter()
+        start = time.process_time()  # CPU: steadier than wall time on a shared machine
         result = fn()
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return times[0], min(times), result
 
 
 def best_time(fn, repeats):
-    """Best wall time [s] of ``repeats`` calls of ``fn()`` (cache cleared before each) and the
+    """Best CPU time [s] of ``repeats`` calls of ``fn()`` (cache cleared before each) and the
     last result."""
     _, best, result = timings(fn, repeats)
     return best, result
