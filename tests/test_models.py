@@ -291,3 +291,23 @@ def test_missing_file_is_named(tmp_path, bike):
     msg = f"cannot read parameter file {str(path)!r}: No such file or directory"
     with pytest.raises(ParameterError, match=full_message(msg)):
         bike.params(str(path))
+
+
+def test_linear_outputs_build_no_exact_expressions():
+    """Outputs named by their source (an edge's force or deflection, a node's height) give
+    their linear rows from the graph's structure: the exact nonlinear expressions are built
+    only when asked for, and then equal the formulation's."""
+    import copy
+
+    from motovert.models import quarter_car
+
+    model = quarter_car.build()
+    maps = model.output_maps(model.numeric())
+    assert maps["q"].shape[0] == len(model.outputs)
+    assert "_kinematics" not in vars(model.eom)
+    tyre = model.outputs["tire_force"]
+    assert tyre.source == ("through", "K_t")
+    assert tyre.expr == model.eom.through["K_t"]
+    assert copy.copy(tyre) == tyre
+    with pytest.raises(AttributeError, match="immutable"):
+        tyre.unit = "kN"

@@ -75,6 +75,13 @@ class Output:
         return (f"Output(name={self.name!r}, expr={self.expr!r}, unit={self.unit!r}, "
                 f"description={self.description!r})")
 
+    def __reduce__(self):  # copies and pickles carry the built expression
+        return _output, (self.name, self.expr, self.unit, self.description, self.source)
+
+
+def _output(name, expr, unit, description, source):
+    return Output(name, expr, unit, description, source=source)
+
 
 def output_table(model, rows):
     """The :class:`Output` of each row ``(name, source, key, unit, description)`` of a table.
