@@ -9,6 +9,7 @@ static equilibrium and the linearisation about it is exact.
 
 from collections import Counter
 from collections.abc import Iterable
+from functools import cmp_to_key
 
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
@@ -97,11 +98,17 @@ def _solve_linear(A, rhs, unknowns, names):
     n_eq, n_unknown = A.shape
     if n_unknown == 0:
         return {}
-    dA = DomainMatrix.from_Matrix(A).to_field()
-    domain = dA.domain
-    found = _triangular_multipliers(dA.to_sdm(), n_unknown, domain) if n_eq == n_unknown \
-        else None
-    solution, extra = found if found is not None else _rref_multipliers(dA, names)
+    dA = DomainMatrix.from_Matrix(A)
+    found = None
+    if n_eq == n_unknown:  # in the integers (signs) while every pivot is a unit, else the field
+        found = _triangular_multipliers(dA.to_sdm(), n_unknown, dA.domain)
+        if found is None and not dA.domain.is_Field:
+            found = _triangular_multipliers(dA.to_field().to_sdm(), n_unknown,
+                                            dA.to_field().domain)
+    if found is None:
+        dA = dA.to_field()
+        found = (*_rref_multipliers(dA, names), dA.domain)
+    solution, extra, domain = found
     rhs = list(rhs)
     one = domain.one
     rank = _canonical_rank(rhs)
@@ -113,8 +120,9 @@ def _solve_linear(A, rhs, unknowns, names):
             # a plain sum of distinct terms: their canonical order is known, so the sum is
             # built as sympy's Add would build it, without sorting it again
             terms = [rhs[j] for j in sorted((j for j, _ in entries), key=rank.__getitem__)]
-            return terms[0] if len(terms) == 1 else sp.Add._from_args(terms) if terms else \
-                sp.Integer(0)
+            # (evaluate=False keeps the arguments as given: the very Add of that order)
+            return terms[0] if len(terms) == 1 else sp.Add(*terms, evaluate=False) if terms \
+                else sp.Integer(0)
         return sp.Add(*[rhs[j] if v == one else domain.to_sympy(v) * rhs[j]
                         for j, v in entries])
 
@@ -175,6 +183,8 @@ def _triangular_multipliers(rows, n, domain):
                 for j, v in solved[w].items():
                     weights[j] = weights.get(j, zero) + (v if minus else -a * v)
         pivot = rows[e][u]
+        if not domain.is_Field and pivot not in (domain.one, -domain.one):
+            return None  # a division the integers cannot do exactly: the caller retries
         solved[u] = {j: v if pivot == domain.one else domain.quo(v, pivot)
                      for j, v in weights.items() if v != zero}
         for other in containing[u]:
@@ -183,7 +193,7 @@ def _triangular_multipliers(rows, n, domain):
                 ready.append(other)
     if len(solved) < n:
         return None
-    return [solved[u] for u in range(n)], []
+    return [solved[u] for u in range(n)], [], domain
 
 
 def _canonical_rank(terms):
@@ -203,10 +213,8 @@ def _canonical_rank(terms):
         return None
     if len({t.as_coeff_Mul()[1] for t in plain}) < len(plain):
         return None
-    from sympy.core.add import _addsort
-
     order = list(dict.fromkeys(plain))
-    _addsort(order)
+    order.sort(key=cmp_to_key(sp.Basic.compare))  # Add's own order of its arguments
     place = {t: i for i, t in enumerate(order)}
     return [place.get(t, -1) for t in terms]
 
