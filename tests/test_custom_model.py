@@ -11,6 +11,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 import sympy as sp
 from references.lagrangian import half_car_bounce_pitch, quarter_car
@@ -241,3 +242,16 @@ def test_the_report_of_a_graph_file(tmp_path, capsys):
     assert main(["report", "--model", str(FILE), "--out", str(out)]) == 0, capsys.readouterr()
     html = (out / "report.html").read_text(encoding="utf-8")
     assert "bounce_pitch_trailer" in html
+
+
+def test_graph_file_outputs_are_linearised_from_the_structure():
+    """A graph file's generated outputs and an output that only renames one (front_load =
+    through_Sf) take their rows from the structure: a frequency response builds no exact
+    expression, and the lazy expressions equal the formulation's when asked for."""
+    from motovert.frequency import frequency_response
+
+    model = load_model(FILE)
+    frequency_response(model, freq_hz=np.geomspace(0.1, 100.0, 50))
+    assert "_kinematics" not in vars(model.eom)
+    assert model.outputs["front_load"].source == ("through", "Sf")
+    assert model.outputs["front_load"].expr == model.eom.through["Sf"]

@@ -227,7 +227,8 @@ class LinearModel:
         """
         s = self.eom.signals
         keys = ("q", "qd", "qdd", "road", "road_vel", "force")
-        sources = list(sources) if sources is not None else [None] * len(exprs)
+        given = sources is not None  # then the caller has named every structural output
+        sources = list(sources) if given else [None] * len(exprs)
         exprs = [None if e is None else sp.sympify(e) for e in exprs]
         # Outputs that are an edge's across or through variable, a node's height or a
         # signal are linearised from the structure (numerically, no symbolic Jacobian);
@@ -235,7 +236,7 @@ class LinearModel:
         known = {x: (key, i) for key in keys for i, x in enumerate(getattr(s, key))}
         direct = {r: tuple(src) for r, src in enumerate(sources) if src is not None}
         direct |= {r: known[e] for r, e in enumerate(exprs) if r not in direct and e in known}
-        if len(direct) < len(exprs):  # match the rest against the exact kinematics
+        if not given and len(direct) < len(exprs):  # match the rest against the kinematics
             for kind in ("height", "through", "across"):
                 for name, e in getattr(self.eom, kind).items():
                     known.setdefault(sp.sympify(e), (kind, name))

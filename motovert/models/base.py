@@ -15,7 +15,8 @@ from motovert.graph.expressions import as_expression
 from motovert.models.conditioning import check_well_posed
 from motovert.models.parameters import ParameterSet
 
-__all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY", "acceleration_of", "output_table"]
+__all__ = ["Output", "VehicleModel", "STANDARD_GRAVITY", "acceleration_of", "output_table",
+           "source_output"]
 
 #: Standard acceleration of gravity [m/s^2] (CGPM 1901), used for the weights.
 STANDARD_GRAVITY = 9.80665
@@ -99,11 +100,17 @@ def output_table(model, rows):
         if source == "signal":
             out.append(Output(name, signals[key], unit, description))
         else:
-            if key not in getattr(eom, _KEYS[source]):
-                raise KeyError(key)
-            out.append(Output(name, partial(_exact, eom, source, key), unit, description,
-                              source=(source, key)))
+            out.append(source_output(eom, name, source, key, unit, description))
     return out
+
+
+def source_output(eom, name, kind, key, unit, description):
+    """The :class:`Output` that is an edge's across or through variable (``kind``
+    ``"across"``, ``"through"``) or a node's height (``"height"``): its linear rows come
+    from the graph's structure and its exact expression is built only when asked for."""
+    if key not in getattr(eom, _KEYS[kind]):
+        raise KeyError(key)
+    return Output(name, partial(_exact, eom, kind, key), unit, description, source=(kind, key))
 
 
 #: Where output_table finds the names of each source (without building any expression).

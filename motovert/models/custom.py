@@ -54,7 +54,13 @@ import sympy as sp
 
 from motovert.errors import GraphError, InputError, ParameterError
 from motovert.graph import Body, LinearGraph, Mass, MotionDriver, RigidArm, Tire
-from motovert.models.base import STANDARD_GRAVITY, Output, VehicleModel, acceleration_of
+from motovert.models.base import (
+    STANDARD_GRAVITY,
+    Output,
+    VehicleModel,
+    acceleration_of,
+    source_output,
+)
 from motovert.models.parameters import Schema, Spec
 
 __all__ = ["model_from_graph", "load_model", "FIELD_UNITS"]
@@ -343,9 +349,11 @@ def _default_outputs(model):
         out += [Output(q.name, q, unit, f"coordinate {q.name} ({kind})"),
                 Output(qd.name, qd, f"{unit}/s", f"velocity of {q.name}"),
                 Output(qdd.name, qdd, f"{unit}/s^2", f"acceleration of {q.name}")]
+    # the linear rows of heights, deflections and forces come from the graph's structure:
+    # the exact expressions are built only when asked for (source_output)
     for node in model.graph.nodes[1:]:
-        out.append(Output(f"height_{node}", eom.height[node], "m",
-                          f"vertical displacement of node {node!r} from static"))
+        out.append(source_output(eom, f"height_{node}", "height", node, "m",
+                                 f"vertical displacement of node {node!r} from static"))
     for edge in model.graph.edges:
         if model.graph.planar:
             out += _planar_edge_outputs(eom, edge)
@@ -354,10 +362,11 @@ def _default_outputs(model):
             else "prescribed displacement"
         if isinstance(edge, RigidArm):
             across = "height of the arm's point relative to the body centre"
-        out += [Output(f"across_{edge.name}", eom.across[edge.name], "m",
-                       f"across variable of edge {edge.name!r} ({across}), from static"),
-                Output(f"through_{edge.name}", eom.through[edge.name], "N",
-                       f"through variable of edge {edge.name!r} (force on its head)")]
+        out += [source_output(eom, f"across_{edge.name}", "across", edge.name, "m",
+                              f"across variable of edge {edge.name!r} ({across}), from "
+                              "static"),
+                source_output(eom, f"through_{edge.name}", "through", edge.name, "N",
+                              f"through variable of edge {edge.name!r} (force on its head)")]
     return out
 
 
@@ -442,9 +451,9 @@ def _tire_outputs(model):
                  for t in tyres]
     else:
         names = [f"tire_force_{t.name}" for t in tyres]
-    return [Output(name, model.eom.through[t.name], "N",
-                   f"dynamic load of tyre {t.name!r}, positive adding to the static load")
-            for name, t in zip(names, tyres, strict=True)]
+    return [source_output(model.eom, name, "through", t.name, "N",
+                          f"dynamic load of tyre {t.name!r}, positive adding to the static "
+                          "load") for name, t in zip(names, tyres, strict=True)]
 
 
 def _extra_outputs(outputs):
@@ -474,7 +483,7 @@ def _generated(model, body):
 
 
 def _resolve(model, extra, body):
-    known = {o.name: o.expr for o in _generated(model, body)}
+    known = {o.name: o for o in _generated(model, body)}
     names = set(known) | set(model.schema)
     resolved = []
     for out_name, text, unit, description in extra:
@@ -482,8 +491,14 @@ def _resolve(model, extra, body):
             raise GraphError(f"output {out_name!r} already exists (a generated output); "
                              "choose another name")
         expr = _expression(text, names, f"output {out_name!r}")
+        alias = known.get(expr.name) if isinstance(expr, sp.Symbol) else None
+        if alias is not None and alias.source is not None:  # another name for a structural one
+            resolved.append(source_output(model.eom, out_name, *alias.source, unit,
+                                          description))
+            continue
+        used = {s.name for s in expr.free_symbols} & set(known)  # only these are built
         resolved.append(Output(out_name, expr.xreplace(
-            {sp.Symbol(n): e for n, e in known.items()}), unit, description))
+            {sp.Symbol(n): known[n].expr for n in used}), unit, description))
     return resolved
 
 
