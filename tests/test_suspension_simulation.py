@@ -361,3 +361,30 @@ def test_semi_active_comparison_uses_the_curves_and_stops():
         z = result.bump[run]["z_s"]
         assert np.allclose(z, ref.y[0], atol=0.01 * np.abs(ref.y[0]).max()), run
     assert result.bump_peaks("active")["z_s"] < result.bump_peaks("passive")["z_s"]
+
+
+def test_semi_active_hardware_bump_on_a_pitching_bike_equals_the_linear_comparison():
+    """The motorcycle (geometry a, b in its outputs: the controller's measured velocities
+    need the set's values, which a quarter car does not show) with a linear damper curve
+    takes the hardware path (exact nonlinear equations); on a 5 mm bump nothing lifts off
+    and pitch stays ~1e-3 rad, so it must equal the linear comparison without hardware:
+    passive to 0.1 % of the peak (measured 2e-4: sin(theta) - theta and the integrators'
+    rtol 1e-3), the clipped skyhook to 2 % (measured 5e-3: the law switches
+    discontinuously and the two integrators place the switches apart by their step)."""
+    from motovert.active import compare
+
+    bike = get_model("motorcycle")
+    sport = bike.params("sport")
+    c = sport["c_sf"]
+    curve = ParameterSet.from_toml(bike.schema, sport.to_toml() + (
+        f"\n[curves.damper_front]\nvelocity = [-2.0, 0.0, 2.0]\nforce = [{-2 * c}, 0.0, "
+        f"{2 * c}]\n"))
+    runs = {}
+    for name, pset in (("plain", sport), ("curve", curve)):
+        runs[name] = compare(bike, pset, "semi_active_skyhook", gain=2000.0,
+                             bump=(0.005, 0.5, 0.5), speed=10.0)
+    assert runs["curve"].bump_spec["hardware"] is True
+    for run, tol in (("passive", 1e-3), ("active", 2e-2)):
+        for out in ("z_s", "theta"):
+            a, b = (np.asarray(runs[k].bump[run][out]) for k in ("plain", "curve"))
+            assert np.max(np.abs(a - b)) < tol * np.max(np.abs(a)), (run, out)

@@ -18,8 +18,9 @@ from motovert.errors import InputError
 __all__ = ["hardware_bump"]
 
 
-def _measurements(model, names):
-    """``f(q, q') -> [velocity of each named controller input]`` [m/s], exact."""
+def _measurements(model, params, names):
+    """``f(q, q') -> [velocity of each named controller input]`` [m/s], exact, with the
+    set's values in place of the geometry (``a``, ``b``, the wheel radii...)."""
     exprs = []
     for name in names:
         for c in corners(model):
@@ -35,8 +36,9 @@ def _measurements(model, names):
                              "read those only")
     s = model.eom.signals
     q, qd = list(s.q), list(s.qd)
+    values = {sp.Symbol(k): v for k, v in model.values(params).items()}
     rates = [sum(sp.diff(sp.sympify(e), a) * b for a, b in zip(q, qd, strict=True))
-             for e in exprs]
+             .xreplace(values) for e in exprs]
     return sp.lambdify([q, qd], rates, modules="math")
 
 
@@ -65,7 +67,7 @@ def hardware_bump(model, params, system, profile, speed, t):
     """
     from motovert.simulate import simulate_nonlinear
 
-    measure = _measurements(model, list(system.input_labels))
+    measure = _measurements(model, params, list(system.input_labels))
     order = [list(system.output_labels).index(f) if f in system.output_labels else None
              for f in model.force_inputs]
 
