@@ -12,9 +12,11 @@ with stacked numpy linear algebra instead of a Python loop:
 3. The damped eigenvalues of the first-order state matrix (``numpy.linalg.eigvals``, no
    eigenvectors).  ``modal_analysis`` assigns them to the undamped modes by the modal
    projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector, ``eta = phi^T M v``; in modal
-   coordinates ``v = phi x`` that is ``x`` itself, the null vector of
-   ``lambda^2 I + lambda phi^T C phi + phi^T K phi``, found here by one step of inverse
-   iteration (a stacked complex n x n solve) rather than by the full eigenvector problem.
+   coordinates ``v = phi x`` that is ``x`` itself, the null vector of the complex
+   symmetric ``Q = lambda^2 I + lambda phi^T C phi + phi^T K phi``, whose adjugate is
+   ``c x x^T``: the shares ``|x_j|^2 / sum |x|^2`` are Q's principal cofactors over their
+   sum, products of whole arrays with no eigenvector (one step of inverse iteration where
+   the cofactors are too small to trust).
    The assignment maximising the summed projection is the same permutation search.
 
 One overdamped mode (two real roots) is paired as ``modal_analysis`` pairs them.  A set where
@@ -46,6 +48,13 @@ _MARGIN = 1e-6
 #: Relative shift of the inverse iteration, so the solve never meets an exactly singular
 #: matrix; it perturbs the null vector by ~shift / gap, negligible against _MARGIN.
 _SHIFT = 1e-10
+#: Principal cofactors summing to less than this times ``|Q|_F^(n-1)`` are not trusted:
+#: their round-off is a few eps times that scale (a Laplace expansion of n - 1 <= 5
+#: rows), so above it the projections carry errors below ~1e-9, far inside _MARGIN.
+_COFACTOR_FLOOR = 1e-6
+#: Sets per block of the cofactor null vectors: the ~100 intermediate (block, n) arrays
+#: stay in the cache (at 20 000 sets they took 4x longer than the arithmetic).
+_BLOCK = 1024
 #: Beyond this many modes the permutation search (n! candidates) is left to the one-set path.
 _MAX_PERMUTED = 6
 
@@ -291,17 +300,62 @@ def _shares(M, phi):
 
 def _projection(roots, Cm, Km):
     """Modal projection ``|x_j|^2 / sum |x|^2`` (m, n roots, n modes) of each root's
-    eigenvector: the null vector x of ``lambda^2 I + lambda Cm + Km``, by inverse iteration."""
+    eigenvector: the null vector x of ``Q = lambda^2 I + lambda Cm + Km``.
+
+    Q is complex symmetric and of rank n - 1, so its adjugate is ``c x x^T``: the principal
+    cofactors are ``c x_j^2`` and the projections ``|cof_j| / sum |cof|``, with no
+    eigenvector and no LAPACK call per root (a stacked solve costs ~1 us per root; these
+    are a few dozen products of whole arrays).  Where the cofactors are not clear of their
+    round-off (``sum |cof| <= `` :data:`_COFACTOR_FLOOR` ``|Q|^(n-1)``: a nearly double
+    root) the null vector is found by one step of inverse iteration instead.
+    """
     m, r = roots.shape
-    n = Cm.shape[-1]
-    lam = (roots * (1 + _SHIFT))[..., None, None]
-    Q = lam * Cm[:, None]  # (m, r, n, n): one temporary, the rest in place
-    Q += Km[:, None]
-    diagonal = np.einsum("...ii->...i", Q)  # a writable view of the diagonals
-    diagonal += lam[..., 0] ** 2
-    x = np.linalg.solve(Q, np.ones((m, r, n, 1), complex))[..., 0]
-    power = np.abs(x) ** 2
+    power = np.empty((m, r, Cm.shape[-1]))
+    for start in range(0, m, _BLOCK):  # blocks small enough for the cache
+        part = slice(start, start + _BLOCK)
+        power[part] = _block_power(roots[part], Cm[part], Km[part])
     return power / power.sum(axis=-1, keepdims=True)
+
+
+def _block_power(lam, Cm, Km):
+    """``|x|^2`` (m, r, n), up to a factor per root, of one block (see :func:`_projection`)."""
+    n = Cm.shape[-1]
+    Cm, Km = np.moveaxis(Cm, 0, -1)[..., None], np.moveaxis(Km, 0, -1)[..., None]
+    Q = [[lam * Cm[a, b] + Km[a, b] + (lam**2 if a == b else 0.0)
+          for b in range(n)] for a in range(n)]  # Q[a][b]: (m, r) arrays
+    power = np.abs(np.stack(_principal_cofactors(Q), axis=-1))
+    size = sum(np.abs(Q[a][b]) ** 2 for a in range(n) for b in range(n)) ** ((n - 1) / 2)
+    redo = ~(power.sum(axis=-1) > _COFACTOR_FLOOR * size)
+    if redo.any():  # inverse iteration, shifted off the exactly singular matrix
+        rows, cols = np.nonzero(redo)
+        Qs = np.moveaxis(np.array([[Q[a][b][rows, cols] for b in range(n)]
+                                   for a in range(n)]), -1, 0)
+        Qs += (_SHIFT * lam[rows, cols] ** 2)[:, None, None] * np.eye(n)
+        v = np.linalg.solve(Qs, np.ones((rows.size, n, 1), complex))[..., 0]
+        power[rows, cols] = v.real**2 + v.imag**2
+    return power
+
+
+def _principal_cofactors(Q):
+    """``det(Q without row and column j)`` for each j, Q given as nested lists of
+    equal-shaped arrays: Laplace expansion along the first remaining row, every minor
+    computed once (n <= :data:`_MAX_PERMUTED`)."""
+    n = len(Q)
+    memo = {}
+
+    def det(rows, cols):
+        if not rows:
+            return 1.0
+        if (rows, cols) not in memo:
+            total = 0.0
+            for k, c in enumerate(cols):
+                term = Q[rows[0]][c] * det(rows[1:], cols[:k] + cols[k + 1:])
+                total = total + term if k % 2 == 0 else total - term
+            memo[rows, cols] = total
+        return memo[rows, cols]
+
+    every = tuple(range(n))
+    return [det(every[:j] + every[j + 1:], every[:j] + every[j + 1:]) for j in range(n)]
 
 
 def _assign(first, second, real_pair, Cm, Km):
