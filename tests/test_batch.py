@@ -147,12 +147,14 @@ def test_ride_batch_rows_equal_ride_response_on_random_motorcycle_sets():
     samples = {k: base[k] * np.exp(0.2 * rng.standard_normal(4))
                for k in ("k_sf", "c_sr", "m_s", "a", "c_tf")}
     samples["c_sf"] = np.array([1400.0, 1400.0, -1.0, 30.0])  # 30: lightly damped, refined grid
-    batch = ride_batch(model, samples=samples, road_classes="D", speeds=15.0)
+    batch = ride_batch(model, samples=samples, road_classes="D", speeds=15.0,
+                       method="spectral")
     assert batch.valid.tolist() == [True, True, False, True]
     assert np.isnan(batch.rms["acc_s"][2]).all()
     valid = {k: v[batch.valid] for k, v in samples.items()}
     _ride_rows_equal(model, valid, ride_batch(model, samples=valid, road_classes="D",
-                                              speeds=15.0), road_class="D", speed=15.0)
+                                              speeds=15.0, method="spectral"),
+                     road_class="D", speed=15.0)
 
 
 def test_ride_batch_quarter_car_against_the_lyapunov_variances():

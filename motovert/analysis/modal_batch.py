@@ -217,15 +217,20 @@ def _inverse(M):
     return np.eye(n) / np.einsum("...ii->...i", M)[..., None, :]
 
 
-def state_eigenvalues(M, C, K):
-    """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
+def state_matrix_stack(M, C, K):
+    """The state matrices ``[[0, I], [-M^-1 K, -M^-1 C]]`` (m, 2n, 2n) of a stack of sets."""
     m, n = M.shape[0], M.shape[-1]
     Minv = _inverse(M)
     A = np.zeros((m, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
     A[:, n:, :n] = -Minv @ K
     A[:, n:, n:] = -Minv @ C
-    return np.linalg.eigvals(A)
+    return A
+
+
+def state_eigenvalues(M, C, K):
+    """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
+    return np.linalg.eigvals(state_matrix_stack(M, C, K))
 
 
 def _chunk_modes(M, C, K, coords, code):

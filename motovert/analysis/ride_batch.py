@@ -15,7 +15,7 @@ A set that is not physical (a parameter out of range, too extreme for double pre
 unstable or undamped mode) is marked invalid and its metrics are NaN.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
@@ -28,7 +28,8 @@ from motovert.analysis._batch import (
     evaluate_chunk,
     mark_rate_spread,
 )
-from motovert.analysis.modal_batch import state_eigenvalues
+from motovert.analysis.modal_batch import state_eigenvalues, state_matrix_stack
+from motovert.analysis.ride_analytic import analytic_variances, residues, weighting_poles
 from motovert.analysis.ride_setup import check_speeds, road_values, setup_ride, wheel_key
 from motovert.analysis.ride_spectral import (
     DEFAULT_BAND_HZ,
@@ -38,6 +39,7 @@ from motovert.analysis.ride_spectral import (
     overflow_guard,
     ride_frequency_grid,
 )
+from motovert.errors import InputError
 
 __all__ = ["RideBatch", "ride_batch"]
 
@@ -101,7 +103,7 @@ class RideBatch:
 
 def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd_n0=None,
                bound="mean", waviness=2.0, outputs=None, band_hz=None, points_per_decade=None,
-               comfort_output=None, chunk_size=None):
+               comfort_output=None, chunk_size=None, method="auto"):
     """Random-road ride metrics of many parameter sets: row i is ``ride_sweep`` of set i.
 
     Parameters
@@ -119,6 +121,14 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
         As :func:`motovert.ride.ride_sweep`.
     chunk_size : int, optional
         Sets evaluated together (the result does not depend on it).
+    method : {"auto", "analytic", "spectral"}
+        ``"analytic"``: the exact variances over all frequencies in closed form
+        (:mod:`motovert.analysis.ride_analytic`; waviness 2, no ``band_hz`` or
+        ``points_per_decade``), equal to ``ride_sweep``'s numbers to its quadrature error
+        (below ~1e-4 relative); outputs with no finite RMS on the road (absolute heights,
+        reported band-limited) and nearly defective sets still go the spectral way.
+        ``"spectral"``: ``ride_sweep``'s own integration on its grid.  ``"auto"`` (default):
+        analytic where it applies, else spectral.
 
     Returns
     -------
@@ -136,6 +146,7 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
 
     model = as_model(model)
     checked = check_samples(model, params, samples)
+    method = _method(method, waviness, band_hz, points_per_decade)
     band_hz = DEFAULT_BAND_HZ if band_hz is None else band_hz
     ppd = DEFAULT_POINTS_PER_DECADE if points_per_decade is None else points_per_decade
     setup = setup_ride(model, checked.pset, outputs, None, None, waviness, comfort_output)
@@ -159,18 +170,13 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
             ok = np.flatnonzero(code == 0)
             for o, edge in tyre_edges.items():
                 loads[wheel_key(o)][start + ok] = np.abs(numeric.static_forces[edge][ok])
-            Y = model.output_maps(numeric)
-            Y = {k: v[:, [model.output_names.index(o) for o in setup.outputs]]
-                 for k, v in Y.items()}
-            wheelbase = _wheelbase(model, numeric)
-            for rows, f in _grids(lam, ok, base_grid, band_hz, ppd):
-                weights = _weights(setup, f)
-                for i in range(0, rows.size, _STACK):
-                    part = rows[i:i + _STACK]
-                    out = _variances(setup, (model, numeric, Y, wheelbase, part, weights),
-                                     f, V, columns)
-                    for c in columns:
-                        rms[c][start + part] = np.sqrt(out[c][..., None] * gds)
+            chunk = (model, numeric, model.output_maps(numeric), _wheelbase(model, numeric),
+                     lam, start)
+            spectral = [(setup, ok)]
+            if method == "analytic":
+                spectral = _analytic(setup, chunk, ok, V, gds, columns, rms)
+            for part_setup, rows in spectral:
+                _spectral(part_setup, chunk, rows, (base_grid, band_hz, ppd), V, gds, rms)
     weighted = {c: rms.pop(c, None) for c in ("weighted_acc_wk", "weighted_acc_we")}
     ratio = {wheel_key(o): rms[o] / loads[wheel_key(o)][:, None, None]
              for o in tyre_edges}
@@ -179,6 +185,84 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
                      weighted["weighted_acc_we"], ratio, loads,
                      None if weighted["weighted_acc_wk"] is None else setup.comfort_output,
                      failure == 0, failure)
+
+
+def _method(method, waviness, band_hz, points_per_decade):
+    """The method of a batch: ``"analytic"`` or ``"spectral"`` (see :func:`ride_batch`)."""
+    method = check_choice(method, "ride batch method", ("auto", "analytic", "spectral"))
+    if method == "spectral":
+        return method
+    reasons = [text for bad, text in (
+        (waviness != 2.0, f"road waviness w = 2 [-] (got {waviness})"),
+        (band_hz is not None, "no band_hz (it integrates over all frequencies)"),
+        (points_per_decade is not None, "no points_per_decade (it has no grid)")) if bad]
+    if reasons and method == "analytic":
+        raise InputError("the analytic ride batch needs " + " and ".join(reasons)
+                         + "; use method='spectral'")
+    return "spectral" if reasons else "analytic"
+
+
+def _output_rows(model, Y, outputs):
+    """The model's output maps Y restricted to ``outputs``, in their order."""
+    keep = [model.output_names.index(o) for o in outputs]
+    return {k: v[:, keep] for k, v in Y.items()}
+
+
+def _restricted(setup, columns):
+    """The setup computing only ``columns`` (a weighted row keeps its weighted output)."""
+    comfort = setup.comfort_output if "weighted_acc_wk" in columns else None
+    pitch = setup.pitch_output if "weighted_acc_we" in columns else None
+    outputs = [o for o in setup.outputs if o in columns or o in (comfort, pitch)]
+    return replace(setup, outputs=outputs, comfort_output=comfort, pitch_output=pitch)
+
+
+def _analytic(setup, chunk, ok, V, gds, columns, rms):
+    """Fill ``rms`` of the rows ``ok`` by the closed-form variances; returns the
+    ``[(setup, rows)]`` left to the spectral path: nearly defective sets (all columns) and
+    the columns with no finite variance on the road (:func:`finite_columns`)."""
+    from motovert.analysis.plant import EIG_COND_LIMIT
+
+    model, numeric, Y, wheelbase, _, start = chunk
+    if ok.size == 0:
+        return []
+    front, rear, single = setup.plant.roads
+    M, C, K = numeric.M[ok], numeric.C[ok], numeric.K[ok]
+    lam, vec = np.linalg.eig(state_matrix_stack(M, C, K))
+    good = np.linalg.cond(vec) < EIG_COND_LIMIT
+    rows, lam, vec = ok[good], lam[good], vec[good]
+    spectral = [(setup, ok[~good])] if not good.all() else []
+    if rows.size == 0:
+        return spectral
+    R, P0, P1 = residues(model, numeric, _output_rows(model, Y, setup.outputs), lam, vec,
+                         [front] if rear is None else [front, rear], rows)
+    taus = (np.zeros((rows.size, V.size)) if rear is None else
+            wheelbase[rows][:, None] / V[None, :])
+    weights = [(setup.outputs.index(o), weighting_poles(w))
+               for o, w in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We"))
+               if o is not None]
+    var, finite = analytic_variances(R, P0, P1, lam, taus, single.endswith("_vel"), weights)
+    # per unit Gd(n0): the white road velocity's intensity W = 2 pi^2 n0^2 Gd(n0) V
+    var = np.clip(var, 0.0, None) * (2 * np.pi**2 * setup.n0**2 * V)
+    for k, c in enumerate(columns):
+        rms[c][start + rows] = np.sqrt(var[:, k, :, None] * gds)
+    bad = [c for k, c in enumerate(columns) if not finite[:, k].all()]
+    return spectral + ([(_restricted(setup, bad), rows)] if bad else [])
+
+
+def _spectral(setup, chunk, rows, grid, V, gds, rms):
+    """Fill ``rms`` of ``setup``'s columns for ``rows`` by the spectral integration."""
+    model, numeric, Y, wheelbase, lam, start = chunk
+    base_grid, band_hz, ppd = grid
+    Y = _output_rows(model, Y, setup.outputs)
+    columns = _columns(setup)
+    for group, f in _grids(lam, rows, base_grid, band_hz, ppd):
+        weights = _weights(setup, f)
+        for i in range(0, group.size, _STACK):
+            part = group[i:i + _STACK]
+            out = _variances(setup, (model, numeric, Y, wheelbase, part, weights), f, V,
+                             columns)
+            for c in columns:
+                rms[c][start + part] = np.sqrt(out[c][..., None] * gds)
 
 
 def _columns(setup):
@@ -222,38 +306,16 @@ def _grids(lam, rows, base_grid, band_hz, ppd):
 
 
 def _residue_response(model, numeric, Y, lam, V, f, inputs, rows):
-    """Response (m, n_out, n_in, nf) of a stack of sets as poles and residues.
-
-    ``Z(s)^-1 = U (sI - Lambda)^-1 W^T`` with ``U = V[:n]`` and ``W^T = V^-1[:, n:] M^-1``
-    (the eigendecomposition of the state matrix ``A = V Lambda V^-1``), so the strictly
-    proper ``Q = Z^-1 (E0 + s E1)`` has residues ``rho_k = U_k W_k^T (E0 + lambda_k E1)`` and
-    an output ``y = (Yq + s Yqd + s^2 Yqdd) Q + D0 + s D1`` has residues
-    ``(Yq + lambda_k Yqd + lambda_k^2 Yqdd) rho_k`` plus the polynomial part ``P0 + s P1``
-    from ``U W^T = 0``, ``U Lambda W^T = M^-1`` and ``U Lambda^2 W^T = -M^-1 C M^-1``:
-    ``P0 = D0 + Yqd M^-1 E1 + Yqdd M^-1 (E0 - C M^-1 E1)``, ``P1 = D1 + Yqdd M^-1 E1``.
-    One product over all frequencies instead of a solve per frequency; the round-off is
-    ~cond(V) eps (the sets with cond(V) above the frequency module's limit are solved).
+    """Response (m, n_out, n_in, nf) of a stack of sets from its poles and residues
+    (:func:`~motovert.analysis.ride_analytic.residues`): one product over all frequencies
+    instead of a solve per frequency; the round-off is ~cond(V) eps (the sets with cond(V)
+    above the frequency module's limit are solved).
     """
-    n = numeric.M.shape[-1]
-    M, C = numeric.M[rows], numeric.C[rows]
-    Minv = np.linalg.inv(M)
-    cols = [model.road_inputs.index(i) for i in inputs]
-    E0, E1 = numeric.E_road[rows][..., cols], numeric.E_road_vel[rows][..., cols]
-    D0, D1 = Y["road"][rows][..., cols], Y["road_vel"][rows][..., cols]
-    Yq, Yqd, Yqdd = Y["q"][rows], Y["qd"][rows], Y["qdd"][rows]
-    Vi = np.linalg.inv(V)
-    U, Wt = V[:, :n, :], Vi[:, :, n:] @ Minv  # (m, n, 2n), (m, 2n, n)
-    lr = lam[:, None, :]  # (m, 1, 2n)
-    coef = Yq @ U + lr * (Yqd @ U) + lr**2 * (Yqdd @ U)  # (m, n_out, 2n)
-    wE = Wt @ E0 + lam[:, :, None] * (Wt @ E1)  # (m, 2n, n_in)
-    residues = coef[:, :, None, :] * np.swapaxes(wE, -1, -2)[:, None, :, :]  # (m, o, i, 2n)
-    ME1 = Minv @ E1
-    P0 = D0 + Yqd @ ME1 + Yqdd @ (Minv @ (E0 - C @ ME1))
-    P1 = D1 + Yqdd @ ME1
+    residues_, P0, P1 = residues(model, numeric, Y, lam, V, inputs, rows)
     s = 2j * np.pi * f
     R = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, nf)
-    m, n_out, n_in = residues.shape[:3]
-    H = _complex_matmul(residues.reshape(m, n_out * n_in, 2 * n), R)
+    m, n_out, n_in = residues_.shape[:3]
+    H = _complex_matmul(residues_.reshape(m, n_out * n_in, lam.shape[-1]), R)
     H = H.reshape(m, n_out, n_in, f.size)
     H += P0[..., None]  # in place: these stacks are tens of MB
     if np.any(P1):
@@ -297,17 +359,12 @@ def _stack_response(model, numeric, Y, setup, f, inputs, rows):
     """Response (m, n_out, n_in, nf) of the chunk's ``rows`` on the grid ``f``."""
     from motovert.analysis.plant import EIG_COND_LIMIT, Plant
 
-    M, C, K = numeric.M[rows], numeric.C[rows], numeric.K[rows]
-    n = M.shape[-1]
-    A = np.zeros((rows.size, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    Minv = np.linalg.inv(M)
-    A[:, n:, :n], A[:, n:, n:] = -Minv @ K, -Minv @ C
-    lam, V = np.linalg.eig(A)
+    lam, V = np.linalg.eig(state_matrix_stack(numeric.M[rows], numeric.C[rows],
+                                              numeric.K[rows]))
     H = _residue_response(model, numeric, Y, lam, V, f, inputs, rows)
     bad = np.flatnonzero(~(np.linalg.cond(V) < EIG_COND_LIMIT))
     for j in bad:  # a nearly defective set: the frequency module's solve per frequency
-        one = {k: (v[rows[j]] if np.ndim(v) else v) for k, v in numeric.values.items()}
+        one = {k: float(v[rows[j]] if np.ndim(v) else v) for k, v in numeric.values.items()}
         plant = Plant(model, {k: one[k] for k in model.schema})
         H[j] = plant.response(f, inputs, setup.outputs)
     return H

@@ -1,0 +1,187 @@
+"""Random-road variances in closed form, batched over parameter sets (ISO 8608, w = 2).
+
+For waviness w = 2 the road's temporal velocity is white: one-sided PSD
+``(2 pi f)^2 G(f) = 4 pi^2 n0^2 Gd(n0) V``, i.e. white noise ``u(t)`` of intensity
+``W = 2 pi^2 n0^2 Gd(n0) V`` (``E[u(t) u(t')] = W delta(t - t')``); the front wheel sees
+``u(t)``, the rear ``u(t - tau)``, ``tau = wheelbase / V``.  An output's response to the
+road displacement of one wheel is ``H(s) = sum_k R_k / (s - lambda_k) + P0 + s P1`` (the
+poles and residues of :func:`residues`); driven by road velocity it is
+``H(s) / s = H(0) / s + sum_k (R_k / lambda_k) / (s - lambda_k)``.  So the output is the
+white noise through the kernel (impulse response, s >= 0)::
+
+    h(s) = d 1[0 <= s < tau] + sum_k a_k e^(lambda_k s)
+           + sum_k b_k e^(lambda_k (s - tau)) 1[s >= tau]
+
+with ``a_k = R_k,front / lambda_k``, ``b_k = R_k,rear / lambda_k`` and ``d = H_front(0) =
+-H_rear(0)`` (an output with ``H_front(0) + H_rear(0) != 0``, an absolute height, follows
+the road at low frequency and has no finite variance; one with ``P1 != 0`` none at high
+frequency).  Its variance ``W integral h^2 ds`` is, with ``K_ij = 1 / (lambda_i + lambda_j)``::
+
+    var / W = -a K a^T - b K b^T - 2 (a o e^(lambda tau)) K b^T
+              + d^2 tau + 2 d sum_k a_k (e^(lambda_k tau) - 1) / lambda_k
+
+The first two terms are the Lyapunov solutions ``c P c^T`` of ``A P + P A^T + b b^T = 0``
+in A's eigenbasis (an elementwise division), the third the cross term
+``2 c e^(A tau) Y c^T`` with ``A Y + Y A^T + b_f b_r^T = 0`` (the integral of the product of
+the front kernel and the delayed rear one over s >= tau), the last two the window
+``d (r(t) - r(t - tau))`` of the rigid pitch and its overlap with the front kernel
+(``integral_0^tau e^(lambda s) ds``).  An ISO 2631-1 weighting ``W(s) = sum_k sigma_k /
+(s - mu_k)`` (:func:`weighting_poles`, strictly proper) multiplies the kernel's transfer:
+the weighted kernel has the poles lambda and mu, residues ``a W(lambda)`` and
+``sigma (H_front(mu) / mu)`` (front; rear alike), no window (``W(0) = 0``).  Models with
+road-velocity inputs take ``a_k = R_k`` and need ``P0 = P1 = 0``.
+
+This is the exact integral over all frequencies, what :func:`motovert.ride.ride_response`
+approximates by the trapezoid rule on its grid plus power-law tails (see
+:mod:`motovert.analysis.ride`): the two agree to that quadrature's error.
+"""
+
+import numpy as np
+
+from motovert.analysis.weighting import weighting_filter
+
+__all__ = ["residues", "weighting_poles", "finite_columns", "analytic_variances"]
+
+#: An output's static gain sum ``H_front(0) + H_rear(0)`` (or ``H(0)`` of one road) below
+#: this share of the sizes of its terms is zero: the ride Lyapunov method's relative test.
+_STATIC_ZERO = 1e-8
+#: A polynomial part (``s P1``, or ``P0`` for road-velocity inputs) below this share of the
+#: residues' size at the fastest pole is zero: it comes from exactly cancelling products.
+_POLY_ZERO = 1e-12
+
+
+def residues(model, numeric, Y, lam, V, inputs, rows):
+    """Poles' residues (m, n_out, n_in, 2n) and the polynomial part P0, P1 (m, n_out, n_in)
+    of the outputs' responses to the road inputs ``inputs``: ``sum_k R_k / (s - lambda_k)
+    + P0 + s P1``.
+
+    ``Z(s)^-1 = U (sI - Lambda)^-1 W^T`` with ``U = V[:n]`` and ``W^T = V^-1[:, n:] M^-1``
+    (the eigendecomposition of the state matrix ``A = V Lambda V^-1``), so the strictly
+    proper ``Q = Z^-1 (E0 + s E1)`` has residues ``rho_k = U_k W_k^T (E0 + lambda_k E1)`` and
+    an output ``y = (Yq + s Yqd + s^2 Yqdd) Q + D0 + s D1`` has residues
+    ``(Yq + lambda_k Yqd + lambda_k^2 Yqdd) rho_k`` plus the polynomial part ``P0 + s P1``
+    from ``U W^T = 0``, ``U Lambda W^T = M^-1`` and ``U Lambda^2 W^T = -M^-1 C M^-1``:
+    ``P0 = D0 + Yqd M^-1 E1 + Yqdd M^-1 (E0 - C M^-1 E1)``, ``P1 = D1 + Yqdd M^-1 E1``.
+    """
+    n = numeric.M.shape[-1]
+    M, C = numeric.M[rows], numeric.C[rows]
+    Minv = np.linalg.inv(M)
+    cols = [model.road_inputs.index(i) for i in inputs]
+    E0, E1 = numeric.E_road[rows][..., cols], numeric.E_road_vel[rows][..., cols]
+    D0, D1 = Y["road"][rows][..., cols], Y["road_vel"][rows][..., cols]
+    Yq, Yqd, Yqdd = Y["q"][rows], Y["qd"][rows], Y["qdd"][rows]
+    Vi = np.linalg.inv(V)
+    U, Wt = V[:, :n, :], Vi[:, :, n:] @ Minv  # (m, n, 2n), (m, 2n, n)
+    lr = lam[:, None, :]  # (m, 1, 2n)
+    coef = Yq @ U + lr * (Yqd @ U) + lr**2 * (Yqdd @ U)  # (m, n_out, 2n)
+    wE = Wt @ E0 + lam[:, :, None] * (Wt @ E1)  # (m, 2n, n_in)
+    R = coef[:, :, None, :] * np.swapaxes(wE, -1, -2)[:, None, :, :]  # (m, o, i, 2n)
+    ME1 = Minv @ E1
+    P0 = D0 + Yqd @ ME1 + Yqdd @ (Minv @ (E0 - C @ ME1))
+    P1 = D1 + Yqdd @ ME1
+    return R, P0, P1
+
+
+def weighting_poles(name):
+    """Poles mu (n_w,) [rad/s] and residues sigma (n_w,) of an ISO 2631-1 weighting
+    ``W(s) = sum_k sigma_k / (s - mu_k)`` (strictly proper, simple poles):
+    ``sigma_k = N(mu_k) / D'(mu_k)`` of its transfer function N / D."""
+    tf = weighting_filter(name)
+    num, den = np.asarray(tf.num[0][0], float), np.asarray(tf.den[0][0], float)
+    mu = np.roots(den)
+    return mu, np.polyval(num, mu) / np.polyval(np.polyder(den), mu)
+
+
+def _kernels(R, P0, P1, lam, velocity):
+    """Front and rear kernel residues a, b (m, o, 2n), the window d (m, o) and each row's
+    finite outputs (m, o) (see the module docstring)."""
+    size = np.abs(R).sum(axis=-1)  # (m, o, i)
+    fastest = np.abs(lam).max(axis=-1)[:, None, None]
+    finite = np.abs(P1) * fastest <= _POLY_ZERO * (size + np.abs(P0))
+    if velocity:
+        a = R
+        finite &= np.abs(P0) <= _POLY_ZERO * size
+        d = np.zeros(R.shape[:2])
+    else:
+        a = R / lam[:, None, None, :]
+        static = (P0 - a.sum(axis=-1)).real  # H(0) of each input
+        scale = np.abs(P0) + np.abs(a).sum(axis=-1)
+        total = static.sum(axis=-1)
+        finite &= (np.abs(total) <= _STATIC_ZERO * scale.sum(axis=-1))[..., None]
+        d = (static[..., 0] - static[..., 1]) / 2 if R.shape[2] == 2 else np.zeros(R.shape[:2])
+    finite = finite.all(axis=-1)
+    b = a[:, :, 1] if R.shape[2] == 2 else None
+    return a[:, :, 0], b, d, finite
+
+
+def finite_columns(R, P0, P1, lam, velocity):
+    """Whether each output (m, o) has a finite variance on the road (see :func:`_kernels`)."""
+    return _kernels(R, P0, P1, lam, velocity)[3]
+
+
+def _quadratic(x, K, y):
+    """``x K y^T`` per row: x, y (m, c, p), K (m, p, p) -> (m, c), the real part."""
+    return np.einsum("mcp,mpq,mcq->mc", x, K, y).real
+
+
+def _weighted(a, b, d, lam, mu, sigma, k):
+    """Kernel residues of output k weighted by ``W = sum sigma / (s - mu)``: poles
+    (m, 2n + n_w), front and rear residues (m, 1, 2n + n_w)."""
+    m = lam.shape[0]
+    Wl = (sigma[None, None, :] / (lam[:, :, None] - mu[None, None, :])).sum(axis=-1)
+    poles = np.concatenate([lam, np.broadcast_to(mu, (m, mu.size))], axis=-1)
+
+    def at_mu(c, sign):  # sigma_k (G(mu_k) + d / mu_k) = sigma_k H(mu_k) / mu_k
+        G = (c[:, k, None, :] / (mu[None, :, None] - lam[:, None, :])).sum(axis=-1)
+        return sigma * (G + sign * d[:, k, None] / mu)
+
+    front = np.concatenate([a[:, k] * Wl, at_mu(a, 1.0)], axis=-1)[:, None]
+    rear = None if b is None else np.concatenate([b[:, k] * Wl, at_mu(b, -1.0)],
+                                                 axis=-1)[:, None]
+    return poles, front, rear
+
+
+def _variance(poles, a, b, d, taus):
+    """``integral h^2 ds`` (m, c, n_v) of the kernels (see the module docstring); d None for
+    no window.  taus (m, n_v) [s]."""
+    K = 1.0 / (poles[:, :, None] + poles[:, None, :])
+    direct = -_quadratic(a, K, a)
+    if b is None:
+        return np.repeat(direct[..., None], taus.shape[1], axis=-1)
+    direct -= _quadratic(b, K, b)
+    out = np.empty(direct.shape + (taus.shape[1],))
+    for v in range(taus.shape[1]):
+        tau = taus[:, v]
+        E = np.exp(poles * tau[:, None])  # (m, p)
+        cross = -2 * _quadratic(a * E[:, None, :], K, b)
+        out[..., v] = direct + cross
+        if d is not None:
+            window = ((E - 1) / poles)[:, None, :]  # integral_0^tau e^(lambda s) ds
+            out[..., v] += d**2 * tau[:, None] + 2 * d * (a * window).sum(axis=-1).real
+    return out
+
+
+def analytic_variances(R, P0, P1, lam, taus, velocity, weights):
+    """Variances per unit white-velocity intensity W (m, n_cols, n_v) of the outputs, then
+    their weighted rows, and whether each is finite (m, n_cols).
+
+    Parameters
+    ----------
+    R, P0, P1 : from :func:`residues`, inputs (front[, rear])
+    lam : ndarray (m, 2n)
+        Poles [rad/s], all stable.
+    taus : ndarray (m, n_v)
+        Rear-wheel delays [s] per set and speed (ignored for one road).
+    velocity : bool
+        Road-velocity inputs (else displacements).
+    weights : list of (output index, (mu, sigma))
+        ISO 2631-1 weighted rows to append (:func:`weighting_poles`).
+    """
+    a, b, d, finite = _kernels(R, P0, P1, lam, velocity)
+    columns = [_variance(lam, a, b, d, taus)]
+    flags = [finite]
+    for k, (mu, sigma) in weights:
+        poles, front, rear = _weighted(a, b, d, lam, mu, sigma, k)
+        columns.append(_variance(poles, front, rear, None, taus))
+        flags.append(finite[:, k:k + 1])
+    return np.concatenate(columns, axis=1), np.concatenate(flags, axis=1)
