@@ -57,3 +57,24 @@ def test_two_process_cluster_equals_the_local_run(local, processes_client):
                        client=processes_client)
     _same(local["random"], remote)
     assert len(processes_client.scheduler_info()["workers"]) == 2
+
+
+def test_the_cli_with_two_workers_equals_the_local_run():
+    # from the command line in a fresh process, as a user runs it: a local cluster of two
+    # worker processes started and closed by `motovert study --workers 2`
+    import json
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(root), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    argv = [sys.executable, "-m", "motovert", "study", "--model", "quarter_car", "--samples",
+            "48", "--vary", "k_s=normal:24000:1500", "--vary", "c_s=uniform:900:2000",
+            "--seed", "8", "--workers", "2", "--json"]
+    done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stderr
+    ref = run_study("quarter_car", vary=VARY, samples=48, seed=8)
+    assert json.loads(done.stdout) == json.loads(json.dumps(ref.to_dict()))
