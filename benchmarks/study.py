@@ -7,8 +7,11 @@ Rows (each against a baseline measured in the same run):
   matrices of the same sets (goal <= 1.5x); a loop of ``modal_analysis`` on a subset for
   scale.
 * ``ride_batch`` of N sets (default 10^4) against a loop of ``ride_response`` (goal >= 100x
-  faster).  The loop runs on ``--ride-loop`` sets (default 50) and its time per set is
-  multiplied by N (``--full``: the whole loop).
+  faster), both on the same outputs: those with a finite RMS on the road (the closed-form
+  path), then all outputs (the absolute heights' band-limited numbers keep the spectral
+  path).  The loop runs on ``--ride-loop`` sets (default 50) and its time per set is
+  multiplied by N (``--full``: the whole loop).  Modes and ride: best of ``--repeat``
+  (default 3), CPU time printed beside the wall time.
 * Peak memory of ``run_study`` (modes) in fresh processes for a few sizes, from the kernel's
   peak resident set (``ru_maxrss`` of the child), and the bytes per sample of the line
   through them, extrapolated to 10^7 samples (``--full``: 10^7 measured).
@@ -54,8 +57,9 @@ def _timed(fn):
     return time.perf_counter() - t, out
 
 
-def modal_row(n, loop_n=200):
-    """(batch s, eigvals s, loop-per-set s)."""
+def modal_row(n, repeat=1, loop_n=200):
+    """(batch s, eigvals s, loop-per-set s, batch CPU s, eigvals CPU s): best of ``repeat``,
+    the batch and the baseline interleaved (the load of the shared machine changes)."""
     from motovert.modal import modal_analysis, modal_batch
     from motovert.models import get_model
 
@@ -69,37 +73,51 @@ def modal_row(n, loop_n=200):
     A = np.zeros((n, 2 * q, 2 * q))
     A[:, :q, q:] = np.eye(q)
     A[:, q:, :q], A[:, q:, q:] = -Minv @ K, -Minv @ C
-    t_eig, _ = _timed(lambda: np.linalg.eigvals(A))
-    t_batch, _ = _timed(lambda: modal_batch(model, samples=samples))
-    t_eig2, _ = _timed(lambda: np.linalg.eigvals(A))  # interleaved: the load changes
-    cpu_eig, cpu_batch, cpu_eig2 = CPU[-3:]
+    t_eig, t_batch, c_eig, c_batch = [], [], [], []
+    for _ in range(repeat):
+        t_eig.append(_timed(lambda: np.linalg.eigvals(A))[0])
+        c_eig.append(CPU[-1])
+        t_batch.append(_timed(lambda: modal_batch(model, samples=samples))[0])
+        c_batch.append(CPU[-1])
     base = model.params().to_dict()
     sets = [{**base, **{k: float(v[i]) for k, v in samples.items()}} for i in range(loop_n)]
     t_loop, _ = _timed(lambda: [modal_analysis(model, s) for s in sets])
-    print(f"  CPU: modal_batch {cpu_batch:.2f} s, eigvals {min(cpu_eig, cpu_eig2):.2f} s, ratio "
-          f"{cpu_batch / min(cpu_eig, cpu_eig2):.2f}x; modal_analysis "
+    print(f"  CPU (best of {repeat}): modal_batch {min(c_batch):.2f} s, eigvals "
+          f"{min(c_eig):.2f} s, ratio {min(c_batch) / min(c_eig):.2f}x; modal_analysis "
           f"{CPU[-1] / loop_n * 1e3:.2f} ms/set")
-    return t_batch, min(t_eig, t_eig2), t_loop / loop_n
+    return min(t_batch), min(t_eig), t_loop / loop_n
 
 
-def ride_row(n, loop_n):
-    """(batch s, loop-per-set s)."""
+#: The motorcycle's outputs with a finite RMS on an ISO road (the rest, absolute heights,
+#: are band-limited numbers that keep the spectral path).
+FINITE = ["theta", "acc_s", "acc_theta", "travel_front", "travel_rear", "susp_force_front",
+          "susp_force_rear", "tire_force_front", "tire_force_rear"]
+
+
+def ride_row(n, loop_n, repeat, outputs):
+    """(batch s, loop-per-set s) for ``outputs`` on both sides, best of ``repeat``; the CPU
+    times printed."""
     from motovert.analysis.ride_batch import ride_batch
     from motovert.models import get_model
     from motovert.ride import ride_response
 
     model = get_model("motorcycle")
     samples = _samples(model, n, keys=("k_sf", "c_sf", "c_sr", "m_s"))
-    ride_batch(model, samples={k: v[:4] for k, v in samples.items()})
-    ride_response(model)
-    t_batch, _ = _timed(lambda: ride_batch(model, samples=samples))
+    ride_batch(model, samples={k: v[:4] for k, v in samples.items()}, outputs=outputs)
+    ride_response(model, outputs=outputs)
     base = model.params().to_dict()
     sets = [{**base, **{k: float(v[i]) for k, v in samples.items()}} for i in range(loop_n)]
-    t_loop, _ = _timed(lambda: [ride_response(model, s) for s in sets])
-    cpu_batch, cpu_loop = CPU[-2] / n, CPU[-1] / loop_n
-    print(f"  CPU: ride_batch {cpu_batch * 1e3:.2f} ms/set, ride_response {cpu_loop * 1e3:.2f} "
-          f"ms/set, speed-up {cpu_loop / cpu_batch:.1f}x")
-    return t_batch, t_loop / loop_n
+    t_batch, t_loop, c_batch, c_loop = [], [], [], []
+    for _ in range(repeat):
+        t_batch.append(_timed(lambda: ride_batch(model, samples=samples, outputs=outputs))[0])
+        c_batch.append(CPU[-1] / n)
+        t_loop.append(_timed(lambda: [ride_response(model, s, outputs=outputs)
+                                      for s in sets])[0] / loop_n)
+        c_loop.append(CPU[-1] / loop_n)
+    cb, cl = min(c_batch), min(c_loop)
+    print(f"  CPU (best of {repeat}): ride_batch {cb * 1e3:.3f} ms/set, ride_response "
+          f"{cl * 1e3:.2f} ms/set, speed-up {cl / cb:.1f}x")
+    return min(t_batch), min(t_loop)
 
 
 _MEMORY_CHILD = """
@@ -156,24 +174,34 @@ def main(argv=None):
     p.add_argument("--ride-loop", type=int, default=50)
     p.add_argument("--memory-sizes", type=int, nargs="+", default=[100_000, 1_000_000])
     p.add_argument("--dask-n", type=int, default=1_000_000)
+    p.add_argument("--repeat", type=int, default=3, help="best of N for modes and ride")
     p.add_argument("--skip", nargs="*", default=[], choices=["modal", "ride", "memory", "dask"])
     p.add_argument("--full", action="store_true",
                    help="the whole ride loop and a measured 10^7-sample study")
     a = p.parse_args(argv)
     print(f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}, load average "
           f"{os.getloadavg()[0]:.1f}")
+    try:
+        return _rows(a)
+    finally:
+        print(f"load average at the end {os.getloadavg()[0]:.1f}")
+
+
+def _rows(a):
     if "modal" not in a.skip:
-        t_batch, t_eig, t_one = modal_row(a.modal_n)
+        t_batch, t_eig, t_one = modal_row(a.modal_n, a.repeat)
         print(f"modal_batch of {a.modal_n} sets (matrices built): {t_batch:.2f} s; numpy "
               f"eigvals on prebuilt state matrices: {t_eig:.2f} s; ratio {t_batch / t_eig:.2f}x "
               f"(goal <= 1.5x); loop of modal_analysis {t_one * 1e3:.2f} ms/set "
               f"({t_one * a.modal_n / t_batch:.0f}x the batch)")
     if "ride" not in a.skip:
         loop = a.ride_n if a.full else a.ride_loop
-        t_batch, t_one = ride_row(a.ride_n, loop)
-        print(f"ride_batch of {a.ride_n} sets: {t_batch:.2f} s ({t_batch / a.ride_n * 1e3:.2f} "
-              f"ms/set); loop of ride_response {t_one * 1e3:.1f} ms/set (over {loop} sets); "
-              f"speed-up {t_one * a.ride_n / t_batch:.1f}x (goal >= 100x)")
+        for label, outputs in (("outputs with a finite RMS", FINITE), ("all outputs", None)):
+            t_batch, t_one = ride_row(a.ride_n, loop, a.repeat, outputs)
+            print(f"ride_batch of {a.ride_n} sets, {label}: {t_batch:.2f} s "
+                  f"({t_batch / a.ride_n * 1e3:.3f} ms/set); loop of ride_response "
+                  f"{t_one * 1e3:.1f} ms/set (over {loop} sets); speed-up "
+                  f"{t_one * a.ride_n / t_batch:.1f}x (goal >= 100x)")
     if "memory" not in a.skip:
         sizes = sorted(set(a.memory_sizes + ([10_000_000] if a.full else [])))
         rows = memory_rows(sizes)

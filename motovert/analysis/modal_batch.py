@@ -329,7 +329,12 @@ def _block_power(lam, Cm, Km):
     Q = [[lam * Cm[a, b] + Km[a, b] + (lam**2 if a == b else 0.0)
           for b in range(n)] for a in range(n)]  # Q[a][b]: (m, r) arrays
     power = np.abs(np.stack(_principal_cofactors(Q), axis=-1))
-    size = sum(np.abs(Q[a][b]) ** 2 for a in range(n) for b in range(n)) ** ((n - 1) / 2)
+    # |Q|_F <= |lambda|^2 sqrt(n) + |lambda| |Cm|_F + |Km|_F: a bound, so the floor only
+    # grows (more roots to the inverse iteration, none trusted wrongly)
+    r = np.abs(lam)
+    norm = (r**2 * np.sqrt(n) + r * np.sqrt((Cm**2).sum(axis=(0, 1)))
+            + np.sqrt((Km**2).sum(axis=(0, 1))))
+    size = norm ** (n - 1)
     redo = ~(power.sum(axis=-1) > _COFACTOR_FLOOR * size)
     if redo.any():  # inverse iteration, shifted off the exactly singular matrix
         rows, cols = np.nonzero(redo)
