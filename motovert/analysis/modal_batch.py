@@ -252,12 +252,15 @@ def _chunk_modes(M, C, K, coords, code):
     fast &= (code == 0) & (n <= _MAX_PERMUTED)
     if fast.any():
         idx = np.flatnonzero(fast)
-        Cm = np.swapaxes(phi[idx], -1, -2) @ C[idx] @ phi[idx]
-        Km = np.swapaxes(phi[idx], -1, -2) @ K[idx] @ phi[idx]
-        order, sure = _assign(first[idx], second[idx], real_pair[idx], Cm, Km)
+        sel = slice(None) if idx.size == m else idx  # no copies when every row is fast
+        p = phi[sel]
+        pt = np.swapaxes(p, -1, -2)
+        Cm, Km = pt @ C[sel] @ p, pt @ K[sel] @ p
+        first, second = first[sel], second[sel]
+        order, sure = _assign(first, second, real_pair[sel], Cm, Km)
         rows = np.arange(idx.size)[:, None]
-        a, b = np.empty_like(first[idx]), np.empty_like(first[idx])
-        a[rows, order], b[rows, order] = first[idx], second[idx]
+        a, b = np.empty_like(first), np.empty_like(first)
+        a[rows, order], b[rows, order] = first, second
         _fill(values, idx[sure], w2[idx[sure]], a[sure], b[sure])
         fast[idx[~sure]] = False
     named = good & (code == 0)
@@ -315,6 +318,8 @@ def _projection(roots, Cm, Km):
     root) the null vector is found by one step of inverse iteration instead.
     """
     m, r = roots.shape
+    if Cm.shape[-1] == 1:  # one mode: all of every root
+        return np.ones((m, r, 1))
     power = np.empty((m, r, Cm.shape[-1]))
     for start in range(0, m, _BLOCK):  # blocks small enough for the cache
         part = slice(start, start + _BLOCK)
@@ -326,8 +331,12 @@ def _block_power(lam, Cm, Km):
     """``|x|^2`` (m, r, n), up to a factor per root, of one block (see :func:`_projection`)."""
     n = Cm.shape[-1]
     Cm, Km = np.moveaxis(Cm, 0, -1)[..., None], np.moveaxis(Km, 0, -1)[..., None]
-    Q = [[lam * Cm[a, b] + Km[a, b] + (lam**2 if a == b else 0.0)
-          for b in range(n)] for a in range(n)]  # Q[a][b]: (m, r) arrays
+    # Q[a][b]: (m, r) arrays; Q is symmetric, each off-diagonal entry computed once
+    Q = [[None] * n for _ in range(n)]
+    for a in range(n):
+        Q[a][a] = lam * (lam + Cm[a, a]) + Km[a, a]
+        for b in range(a + 1, n):
+            Q[a][b] = Q[b][a] = lam * Cm[a, b] + Km[a, b]
     power = np.abs(np.stack(_principal_cofactors(Q), axis=-1))
     # |Q|_F <= |lambda|^2 sqrt(n) + |lambda| |Cm|_F + |Km|_F: a bound, so the floor only
     # grows (more roots to the inverse iteration, none trusted wrongly)
@@ -354,13 +363,13 @@ def _principal_cofactors(Q):
     memo = {}
 
     def det(rows, cols):
-        if not rows:
-            return 1.0
+        if len(rows) == 1:
+            return Q[rows[0]][cols[0]]
         if (rows, cols) not in memo:
-            total = 0.0
+            total = None
             for k, c in enumerate(cols):
                 term = Q[rows[0]][c] * det(rows[1:], cols[:k] + cols[k + 1:])
-                total = total + term if k % 2 == 0 else total - term
+                total = term if total is None else total + term if k % 2 == 0 else total - term
             memo[rows, cols] = total
         return memo[rows, cols]
 
