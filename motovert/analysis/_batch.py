@@ -30,9 +30,11 @@ FAILURES = ("", "parameter out of its range", "too extreme for double precision"
             "no result (the computation did not converge)",
             "an unstable or undamped mode (no finite RMS)")
 
-#: Rows evaluated together: 20 000 sets of a four-coordinate model take ~20 MB of matrices
-#: and eigenvectors, large enough that numpy's per-call overhead is negligible.
-DEFAULT_CHUNK_SIZE = 20_000
+#: Rows evaluated together: 8192 sets of a four-coordinate model take ~8 MB of matrices
+#: and eigenvectors, large enough that numpy's per-call overhead is negligible and small
+#: enough to stay nearer the cache (the modes of 10^5 sets took 9 % less CPU than in
+#: chunks of 20 000).
+DEFAULT_CHUNK_SIZE = 8192
 
 
 @dataclass(frozen=True)

@@ -188,7 +188,7 @@ def run_chunk(task):
     if "modes" in task["metrics"]:
         from motovert.analysis.modal_batch import modal_batch
 
-        b = modal_batch(model, task["params"], samples=inputs, chunk_size=stop - start)
+        b = modal_batch(model, task["params"], samples=inputs)  # its own cache-sized chunks
         for field in MODE_FIELDS:
             out.update({f"{name}.{field}": v for name, v in b.by_name(field).items()})
         failure = np.where(failure == 0, b.failure, failure)
