@@ -154,3 +154,17 @@ def test_the_analytic_method_refuses_what_it_cannot_do():
                    method="analytic")
     with pytest.raises(InputError, match=r"unknown ride batch method 'lyap'"):
         ride_batch("quarter_car", samples={"c_s": [1e3]}, method="lyap")
+
+
+def test_analytic_speeds_and_classes_equal_ride_sweep_to_its_quadrature_error():
+    # speed enters the intensity and the delay, the class only the intensity
+    from motovert.ride import ride_sweep
+
+    model = get_model("motorcycle")
+    params = {**model.params().to_dict(), "c_sf": 1100.0}
+    batch = ride_batch(model, samples={"c_sf": [1100.0]}, speeds=[6.0, 30.0],
+                       road_classes="BD", outputs=FINITE)
+    sweep = ride_sweep(model, params, speeds=[6.0, 30.0], road_classes="BD", outputs=FINITE)
+    for o in FINITE:  # the tolerance of the ride_response test above
+        np.testing.assert_allclose(batch.rms[o][0], sweep.rms[o], rtol=1e-4)
+    np.testing.assert_allclose(batch.weighted_acc_wk[0], sweep.weighted_acc_wk, rtol=1e-4)

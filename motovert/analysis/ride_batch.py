@@ -11,6 +11,16 @@ the grid, the weighting curves and the Python work around them, and the solve pe
 frequency: each set's response comes from its poles and residues in one product over the
 whole grid (a set whose eigenvectors are nearly defective is solved per frequency instead).
 
+On an ISO 8608 road of waviness 2 (``method="auto"``, the default) the outputs with a
+finite RMS on the road are not integrated on the grid but taken in closed form
+(:mod:`motovert.analysis.ride_analytic`: Lyapunov and Sylvester solutions in the
+eigenbasis of each set's state matrix, ~100x faster than ``ride_response``): the exact
+integral over all frequencies, which ``ride_sweep``'s number approximates to its
+quadrature error (trapezoid ~4e-7 relative, power-law tails ~3e-5 for the tyre forces).
+The absolute heights (band-limited numbers), a waviness other than 2, a ``band_hz`` or
+``points_per_decade``, and sets whose eigenvectors are nearly defective take the spectral
+path above.
+
 A set that is not physical (a parameter out of range, too extreme for double precision, an
 unstable or undamped mode) is marked invalid and its metrics are NaN.
 """
