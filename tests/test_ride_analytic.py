@@ -24,9 +24,10 @@ FINITE = ["theta", "acc_s", "acc_theta", "travel_front", "susp_force_rear", "tir
 
 def _quadrature_variance(model, params, outputs, speeds, gd, lo=1e-7, hi=1e5):
     """Variances of ``outputs`` and of Wk-weighted acc_s: 12-point Gauss-Legendre on 150
-    log panels per decade, and with a delay 1 Hz wide panels from 10 Hz to 20 kHz, where
-    its ripple (period 1 / tau >= 5 Hz) still matters (converged: 0.5 Hz panels to 2 kHz
-    left 3e-9 from the unresolved ripple above; these agree with finer ones to 1e-12),
+    log panels per decade, and with a delay 3 Hz wide panels from 10 Hz to 20 kHz, where
+    its ripple (period 1 / tau >= 5 Hz here) still matters (converged: 0.5 Hz panels only
+    to 2 kHz left 3e-9 from the unresolved ripple above; 1 Hz and 3 Hz panels to 20 kHz
+    agree to 1e-12, and 3 Hz ones still at 6 m/s, a 4.3 Hz period),
     plus the tails outside [lo, hi]: below, the flat PSD of a relative output
     (S(f) = S(lo) + O(f^2)) gives S(lo) lo; above, the f^-2 law of the tyre force gives
     S(hi) hi, to O((17 Hz / hi)^2) of a tail itself ~1e-4 of the variance (with the front
@@ -34,7 +35,7 @@ def _quadrature_variance(model, params, outputs, speeds, gd, lo=1e-7, hi=1e5):
     them)."""
     plant = Plant(model, params)
     roads = model.road_inputs
-    ripple = np.arange(10.0, 2e4, 1.0) if len(roads) == 2 else []
+    ripple = np.arange(10.0, 2e4, 3.0) if len(roads) == 2 else []
     edges = np.unique(np.concatenate([np.geomspace(lo, hi, 1801), ripple]))
     x, w = np.polynomial.legendre.leggauss(12)
     a, b = edges[:-1, None], edges[1:, None]
