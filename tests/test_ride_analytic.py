@@ -22,7 +22,7 @@ FINITE = ["theta", "acc_s", "acc_theta", "travel_front", "susp_force_rear", "tir
           "tire_force_rear"]
 
 
-def _quadrature_variance(model, params, outputs, speeds, gd, lo=1e-7, hi=1e5):
+def _quadrature_variance(model, params, outputs, speeds, gd, lo=1e-7, hi=1e5, low_tail=True):
     """Variances of ``outputs`` and of Wk-weighted acc_s: 12-point Gauss-Legendre on 150
     log panels per decade, and with a delay 3 Hz wide panels from 10 Hz to 20 kHz, where
     its ripple (period 1 / tau >= 5 Hz here) still matters (converged: 0.5 Hz panels only
@@ -54,7 +54,7 @@ def _quadrature_variance(model, params, outputs, speeds, gd, lo=1e-7, hi=1e5):
             S = power[:, 0]
         S = S * gd * iso8608.N0**2 * speed / f**2
         S = np.vstack([S, S[outputs.index("acc_s")] * wk])
-        out.append(S[:, :-2] @ weight + S[:, -2] * lo + S[:, -1] * hi)
+        out.append(S[:, :-2] @ weight + S[:, -2] * lo * low_tail + S[:, -1] * hi)
     return out
 
 
@@ -82,6 +82,20 @@ def test_analytic_rows_equal_a_quadrature_of_the_exact_psd(name, samples, output
             np.testing.assert_allclose(got, ref, rtol=1e-9)
 
 
+def test_heights_that_follow_the_road_equal_a_quadrature_from_the_band_edge():
+    # no finite variance: the number is integral_{0.05 Hz}^inf S df, as the spectral
+    # method's (no tail below its band); exact against the same quadrature from 0.05 Hz
+    model = get_model("motorcycle")
+    samples = {"k_sf": [23000.0], "c_sr": [1500.0]}
+    heights = ["z_s", "z_uf", "z_front", "z_rear"]
+    batch = ride_batch(model, samples=samples, speeds=[10.0, 25.0], outputs=heights)
+    refs = _quadrature_variance(model, _set(model, samples, 0), heights + ["acc_s"],
+                                [10.0, 25.0], iso8608.gd_n0("C"), lo=0.05, low_tail=False)
+    for j, ref in enumerate(refs):
+        got = [batch.rms[o][0, j, 0] ** 2 for o in heights]
+        np.testing.assert_allclose(got, ref[:4], rtol=1e-9)  # as the test above
+
+
 def test_analytic_rows_equal_ride_response_to_its_quadrature_error():
     model = get_model("motorcycle")
     rng = np.random.default_rng(3)
@@ -91,16 +105,14 @@ def test_analytic_rows_equal_ride_response_to_its_quadrature_error():
     batch = ride_batch(model, samples=samples, road_classes="B", speeds=12.0)
     for i in range(3):
         one = ride_response(model, _set(model, samples, i), road_class="B", speed=12.0)
+        assert set(one.band_limited) == {"z_s", "z_uf", "z_ur", "z_front", "z_rear"}
         for o, v in one.rms.items():
-            if o in one.band_limited:
-                # no finite RMS on the road: the band-limited number, by the same spectral
-                # path (round-off of the pole-residue response, see test_batch)
-                assert batch.rms[o][i, 0, 0] == pytest.approx(v, rel=1e-10), o
-                continue
-            # ride_response = this exact integral + its trapezoid error on the log grid
-            # (relative (ln 10 / 1000)^2 / 12 = 4.4e-7) + the error of its power-law tails
-            # (a tail of ~1 % for the tyre forces, exact to O((f_hop / 500 Hz)^2) ~ 1e-3 of
-            # it; the rigid pitch's flat low tail to O((2 pi f tau)^2)): 3e-5 seen; 1e-4
+            # ride_response = this exact integral (from 0.05 Hz for the band-limited
+            # heights) + its trapezoid error on the log grid (relative (ln 10 / 1000)^2 / 12
+            # = 4.4e-7; 1.3e-6 for the heights' f^-2 integrand at the band edge) + the
+            # error of its power-law tails (a tail of ~1 % for the tyre forces, exact to
+            # O((f_hop / 500 Hz)^2) ~ 1e-3 of it; the rigid pitch's flat low tail to
+            # O((2 pi f tau)^2)): 3e-5 seen; 1e-4
             assert batch.rms[o][i, 0, 0] == pytest.approx(v, rel=1e-4), o
         assert batch.weighted_acc_wk[i, 0, 0] == pytest.approx(one.weighted_acc_wk, rel=1e-4)
         for w, r in one.tire_load_ratio.items():
@@ -109,14 +121,17 @@ def test_analytic_rows_equal_ride_response_to_its_quadrature_error():
 
 def test_outputs_without_a_finite_variance_and_other_roads_take_the_spectral_path():
     # the half car has no tyres: its accelerations follow the road at high frequency (no
-    # finite RMS); w = 3 has no white road velocity: both go the spectral way, exactly
+    # finite RMS, an improper response); w = 3 has no white road velocity: both go the
+    # spectral way, exactly
     model = get_model("half_car")
     samples = {"k_f": [18000.0, 24000.0]}
     auto = ride_batch(model, samples=samples)
     spectral = ride_batch(model, samples=samples, method="spectral")
-    for o in ("acc_s", "susp_force_front", "z_s"):
+    for o in ("acc_s", "susp_force_front"):
         np.testing.assert_array_equal(auto.rms[o], spectral.rms[o])
-    assert not np.array_equal(auto.rms["travel_front"], spectral.rms["travel_front"])
+    for o in ("travel_front", "z_s"):  # closed form: the quadrature error apart
+        assert not np.array_equal(auto.rms[o], spectral.rms[o])
+        np.testing.assert_allclose(auto.rms[o], spectral.rms[o], rtol=1e-4)
     moto = get_model("motorcycle")
     w3 = ride_batch(moto, samples={"k_sf": [2e4]}, waviness=3.0)
     ref = ride_batch(moto, samples={"k_sf": [2e4]}, waviness=3.0, method="spectral")

@@ -93,25 +93,26 @@ def weighting_poles(name):
 
 
 def _kernels(R, P0, P1, lam, velocity):
-    """Front and rear kernel residues a, b (m, o, 2n), the window d (m, o) and each row's
-    finite outputs (m, o) (see the module docstring)."""
+    """Front and rear kernel residues a, b (m, o, 2n), the window d (m, o), each row's
+    finite outputs (m, o), the static gains H(0) (m, o, n_in; None for road velocities) and
+    the outputs with a proper response (m, o; see the module docstring)."""
     size = np.abs(R).sum(axis=-1)  # (m, o, i)
     fastest = np.abs(lam).max(axis=-1)[:, None, None]
-    finite = np.abs(P1) * fastest <= _POLY_ZERO * (size + np.abs(P0))
+    proper = (np.abs(P1) * fastest <= _POLY_ZERO * (size + np.abs(P0))).all(axis=-1)
+    static = None
     if velocity:
         a = R
-        finite &= np.abs(P0) <= _POLY_ZERO * size
+        finite = proper & (np.abs(P0) <= _POLY_ZERO * size).all(axis=-1)
         d = np.zeros(R.shape[:2])
     else:
         a = R / lam[:, None, None, :]
         static = (P0 - a.sum(axis=-1)).real  # H(0) of each input
         scale = np.abs(P0) + np.abs(a).sum(axis=-1)
         total = static.sum(axis=-1)
-        finite &= (np.abs(total) <= _STATIC_ZERO * scale.sum(axis=-1))[..., None]
+        finite = proper & (np.abs(total) <= _STATIC_ZERO * scale.sum(axis=-1))
         d = (static[..., 0] - static[..., 1]) / 2 if R.shape[2] == 2 else np.zeros(R.shape[:2])
-    finite = finite.all(axis=-1)
     b = a[:, :, 1] if R.shape[2] == 2 else None
-    return a[:, :, 0], b, d, finite
+    return a[:, :, 0], b, d, finite, static, proper
 
 
 def finite_columns(R, P0, P1, lam, velocity):
@@ -161,7 +162,47 @@ def _variance(poles, a, b, d, taus):
     return out
 
 
-def analytic_variances(R, P0, P1, lam, taus, velocity, weights):
+def _band_limited(lam, a, b, static, taus, low_edge_hz):
+    """``integral_{f_lo}^inf S df`` per unit W (m, 1, n_v) of outputs that follow the road.
+
+    Their velocity-driven response is ``T(s) = c / s + T_reg(s)`` with ``c = H_f(0) +
+    H_r(0) != 0`` and ``T_reg = G_f + G_r e^(-s tau) + H_r(0) (e^(-s tau) - 1) / s``
+    regular (the kernel of the module docstring with the window ``d = -H_r(0)``).  With
+    ``w_lo = 2 pi f_lo``, ``integral_{w_lo}^inf |T|^2 dw = c^2 / w_lo + integral_{w_lo}^inf
+    (|T_reg|^2 - 2 c Im(T_reg) / w) dw``; over all w, ``integral |T_reg|^2 dw = pi
+    integral h^2 dt`` (Parseval) and ``integral Im(T_reg) / w dw = -pi T_reg(0) / 2``
+    (``integral_0^inf sin(w t) / w dw = pi / 2``), ``T_reg(0) = -sum (a + b) / lambda -
+    H_r(0) tau``; the parts below w_lo, where T_reg is smooth (its poles are the modes,
+    far above), by 16-point Gauss-Legendre.  The variance is that over pi.
+    """
+    rear = static[:, 1] if b is not None else np.zeros(static.shape[0])
+    c = static.sum(axis=-1)[:, None]  # (m, 1)
+    d = -rear[:, None]
+    w_lo = 2 * np.pi * low_edge_hz
+    x, wt = np.polynomial.legendre.leggauss(16)
+    w = w_lo * (x + 1) / 2  # (g,)
+    wt = wt * w_lo / 2
+    s = 1j * w
+    out = np.empty(a.shape[:2] + (taus.shape[1],))
+    full = _variance(lam, a, b, d if b is not None else None, taus)  # (m, 1, n_v)
+    for v in range(taus.shape[1]):
+        tau = taus[:, v][:, None]  # (m, 1)
+        pole = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, g)
+        T = np.einsum("mck,mkg->mcg", a, pole)
+        zero = -np.einsum("mck,mk->mc", a, 1.0 / lam)
+        if b is not None:
+            delay = np.exp(-s[None, :] * tau)  # (m, g)
+            T += np.einsum("mck,mkg->mcg", b, pole) * delay[:, None, :]
+            T += (rear[:, None] * (np.expm1(-s[None, :] * tau) / s[None, :]))[:, None, :]
+            zero = zero - np.einsum("mck,mk->mc", b, 1.0 / lam) - rear[:, None] * tau
+        low_power = ((T.real**2 + T.imag**2) * wt).sum(axis=-1)  # (m, 1)
+        low_im = (T.imag / w * wt).sum(axis=-1)
+        out[..., v] = (full[..., v] + c * zero.real
+                       + (c**2 / w_lo - low_power + 2 * c * low_im) / np.pi)
+    return out
+
+
+def analytic_variances(R, P0, P1, lam, taus, velocity, weights, low_edge_hz):
     """Variances per unit white-velocity intensity W (m, n_cols, n_v) of the outputs, then
     their weighted rows, and whether each is finite (m, n_cols).
 
@@ -176,9 +217,22 @@ def analytic_variances(R, P0, P1, lam, taus, velocity, weights):
         Road-velocity inputs (else displacements).
     weights : list of (output index, (mu, sigma))
         ISO 2631-1 weighted rows to append (:func:`weighting_poles`).
+    low_edge_hz : float
+        The spectral band's lower edge f_lo [Hz]: an output that follows the road at low
+        frequency (no finite variance) gets ``integral_{f_lo}^inf S df`` instead, what the
+        spectral method reports for it (:func:`_band_limited`).
     """
-    a, b, d, finite = _kernels(R, P0, P1, lam, velocity)
-    columns = [_variance(lam, a, b, d, taus)]
+    a, b, d, finite, static, proper = _kernels(R, P0, P1, lam, velocity)
+    var = _variance(lam, a, b, d, taus)
+    if static is not None:  # the heights that follow the road: from the band's low edge
+        limited = proper & ~finite
+        rows, cols = np.nonzero(limited)
+        if rows.size:
+            var[rows, cols] = _band_limited(
+                lam[rows], a[rows, cols][:, None], None if b is None else b[rows, cols][:, None],
+                static[rows, cols], taus[rows], low_edge_hz)[:, 0]
+        finite = finite | limited
+    columns = [var]
     flags = [finite]
     for k, (mu, sigma) in weights:
         poles, front, rear = _weighted(a, b, d, lam, mu, sigma, k)

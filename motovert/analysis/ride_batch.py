@@ -250,7 +250,8 @@ def _analytic(setup, chunk, ok, V, gds, columns, rms):
     weights = [(setup.outputs.index(o), weighting_poles(w))
                for o, w in ((setup.comfort_output, "Wk"), (setup.pitch_output, "We"))
                if o is not None]
-    var, finite = analytic_variances(R, P0, P1, lam, taus, single.endswith("_vel"), weights)
+    var, finite = analytic_variances(R, P0, P1, lam, taus, single.endswith("_vel"), weights,
+                                     DEFAULT_BAND_HZ[0])
     # per unit Gd(n0): the white road velocity's intensity W = 2 pi^2 n0^2 Gd(n0) V
     var = np.clip(var, 0.0, None) * (2 * np.pi**2 * setup.n0**2 * V)
     for k, c in enumerate(columns):
