@@ -14,8 +14,10 @@ white noise through the kernel (impulse response, s >= 0)::
 
 with ``a_k = R_k,front / lambda_k``, ``b_k = R_k,rear / lambda_k`` and ``d = H_front(0) =
 -H_rear(0)`` (an output with ``H_front(0) + H_rear(0) != 0``, an absolute height, follows
-the road at low frequency and has no finite variance; one with ``P1 != 0`` none at high
-frequency).  Its variance ``W integral h^2 ds`` is, with ``K_ij = 1 / (lambda_i + lambda_j)``::
+the road at low frequency and has no finite variance: it gets the integral from the
+spectral band's lower edge, :func:`_band_limited`; one with ``P1 != 0`` has none at high
+frequency and is left to the spectral path).  Its variance ``W integral h^2 ds`` is, with
+``K_ij = 1 / (lambda_i + lambda_j)``::
 
     var / W = -a K a^T - b K b^T - 2 (a o e^(lambda tau)) K b^T
               + d^2 tau + 2 d sum_k a_k (e^(lambda_k tau) - 1) / lambda_k
@@ -31,8 +33,9 @@ the weighted kernel has the poles lambda and mu, residues ``a W(lambda)`` and
 ``sigma (H_front(mu) / mu)`` (front; rear alike), no window (``W(0) = 0``).  Models with
 road-velocity inputs take ``a_k = R_k`` and need ``P0 = P1 = 0``.
 
-This is the exact integral over all frequencies, what :func:`motovert.ride.ride_response`
-approximates by the trapezoid rule on its grid plus power-law tails (see
+This is the exact integral over all frequencies (from f_lo for the heights), what
+:func:`motovert.ride.ride_response` approximates by the trapezoid rule on its grid plus
+power-law tails (see
 :mod:`motovert.analysis.ride`): the two agree to that quadrature's error.
 """
 

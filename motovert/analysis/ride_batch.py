@@ -17,7 +17,9 @@ finite RMS on the road are not integrated on the grid but taken in closed form
 eigenbasis of each set's state matrix, ~100x faster than ``ride_response``): the exact
 integral over all frequencies, which ``ride_sweep``'s number approximates to its
 quadrature error (trapezoid ~4e-7 relative, power-law tails ~3e-5 for the tyre forces).
-The absolute heights (band-limited numbers), a waviness other than 2, a ``band_hz`` or
+The absolute heights, which follow the road, get their band-limited number (the integral
+from the band's lower edge) in closed form too.  Outputs with an improper response (no
+finite RMS at high frequency), a waviness other than 2, a ``band_hz`` or
 ``points_per_decade``, and sets whose eigenvectors are nearly defective take the spectral
 path above.
 
@@ -135,8 +137,9 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
         ``"analytic"``: the exact variances over all frequencies in closed form
         (:mod:`motovert.analysis.ride_analytic`; waviness 2, no ``band_hz`` or
         ``points_per_decade``), equal to ``ride_sweep``'s numbers to its quadrature error
-        (below ~1e-4 relative); outputs with no finite RMS on the road (absolute heights,
-        reported band-limited) and nearly defective sets still go the spectral way.
+        (below ~1e-4 relative; the absolute heights from the band's lower edge, as
+        ``ride_sweep`` reports them); outputs with an improper response and nearly
+        defective sets still go the spectral way.
         ``"spectral"``: ``ride_sweep``'s own integration on its grid.  ``"auto"`` (default):
         analytic where it applies, else spectral.
 
