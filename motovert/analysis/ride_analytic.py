@@ -43,7 +43,7 @@ import numpy as np
 
 from motovert.analysis.weighting import weighting_filter
 
-__all__ = ["residues", "weighting_poles", "finite_columns", "analytic_variances"]
+__all__ = ["residues", "weighting_poles", "analytic_variances"]
 
 #: An output's static gain sum ``H_front(0) + H_rear(0)`` (or ``H(0)`` of one road) below
 #: this share of the sizes of its terms is zero: the ride Lyapunov method's relative test.
@@ -116,11 +116,6 @@ def _kernels(R, P0, P1, lam, velocity):
         d = (static[..., 0] - static[..., 1]) / 2 if R.shape[2] == 2 else np.zeros(R.shape[:2])
     b = a[:, :, 1] if R.shape[2] == 2 else None
     return a[:, :, 0], b, d, finite, static, proper
-
-
-def finite_columns(R, P0, P1, lam, velocity):
-    """Whether each output (m, o) has a finite variance on the road (see :func:`_kernels`)."""
-    return _kernels(R, P0, P1, lam, velocity)[3]
 
 
 def _quadratic(x, K, y):
@@ -207,7 +202,8 @@ def _band_limited(lam, a, b, static, taus, low_edge_hz):
 
 def analytic_variances(R, P0, P1, lam, taus, velocity, weights, low_edge_hz):
     """Variances per unit white-velocity intensity W (m, n_cols, n_v) of the outputs, then
-    their weighted rows, and whether each is finite (m, n_cols).
+    their weighted rows, and whether each was computed (m, n_cols): not for an output with
+    an improper response (no finite variance at high frequency), left to the spectral path.
 
     Parameters
     ----------

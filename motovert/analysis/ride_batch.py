@@ -232,7 +232,7 @@ def _restricted(setup, columns):
 def _analytic(setup, chunk, ok, V, gds, columns, rms):
     """Fill ``rms`` of the rows ``ok`` by the closed-form variances; returns the
     ``[(setup, rows)]`` left to the spectral path: nearly defective sets (all columns) and
-    the columns with no finite variance on the road (:func:`finite_columns`)."""
+    the columns with an improper response (no finite variance at high frequency)."""
     from motovert.analysis.plant import EIG_COND_LIMIT
 
     model, numeric, Y, wheelbase, _, start = chunk
