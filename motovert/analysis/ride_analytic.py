@@ -223,6 +223,7 @@ def analytic_variances(R, P0, P1, lam, taus, velocity, weights, low_edge_hz):
     """
     a, b, d, finite, static, proper = _kernels(R, P0, P1, lam, velocity)
     var = _variance(lam, a, b, d, taus)
+    strict = finite  # a weighted row needs its output's full variance
     if static is not None:  # the heights that follow the road: from the band's low edge
         limited = proper & ~finite
         rows, cols = np.nonzero(limited)
@@ -236,5 +237,5 @@ def analytic_variances(R, P0, P1, lam, taus, velocity, weights, low_edge_hz):
     for k, (mu, sigma) in weights:
         poles, front, rear = _weighted(a, b, d, lam, mu, sigma, k)
         columns.append(_variance(poles, front, rear, None, taus))
-        flags.append(finite[:, k:k + 1])
+        flags.append(strict[:, k:k + 1])
     return np.concatenate(columns, axis=1), np.concatenate(flags, axis=1)
