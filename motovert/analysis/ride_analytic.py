@@ -140,28 +140,32 @@ def _weighted(a, b, d, lam, mu, sigma, k):
     return poles, front, rear
 
 
-def _variance(poles, a, b, d, taus):
-    """``integral h^2 ds`` (m, c, n_v) of the kernels (see the module docstring); d None for
-    no window.  taus (m, n_v) [s]."""
+def _variance(poles, a, b, taus):
+    """``integral h^2 ds`` (m, c, n_v) of the kernels without their window (see the module
+    docstring), and the window's overlap ``sum_k a_k (e^(lambda_k tau) - 1) / lambda_k``
+    (m, c, n_v; None for one road).  taus (m, n_v) [s]."""
     K = 1.0 / (poles[:, :, None] + poles[:, None, :])
     direct = -_quadratic(a, K, a)
     if b is None:
-        return np.repeat(direct[..., None], taus.shape[1], axis=-1)
+        return np.repeat(direct[..., None], taus.shape[1], axis=-1), None
     direct -= _quadratic(b, K, b)
     out = np.empty(direct.shape + (taus.shape[1],))
+    overlap = np.empty_like(out)
     for v in range(taus.shape[1]):
-        tau = taus[:, v]
-        E = np.exp(poles * tau[:, None])  # (m, p)
-        cross = -2 * _quadratic(a * E[:, None, :], K, b)
-        out[..., v] = direct + cross
-        if d is not None:
-            window = ((E - 1) / poles)[:, None, :]  # integral_0^tau e^(lambda s) ds
-            out[..., v] += d**2 * tau[:, None] + 2 * d * (a * window).sum(axis=-1).real
-    return out
+        E = np.exp(poles * taus[:, v, None])  # (m, p)
+        out[..., v] = direct - 2 * _quadratic(a * E[:, None, :], K, b)
+        # integral_0^tau e^(lambda s) ds
+        overlap[..., v] = (a * ((E - 1) / poles)[:, None, :]).sum(axis=-1).real
+    return out, overlap
 
 
-def _band_limited(lam, a, b, static, taus, low_edge_hz):
-    """``integral_{f_lo}^inf S df`` per unit W (m, 1, n_v) of outputs that follow the road.
+def _window(d, overlap, taus):
+    """The window's part ``d^2 tau + 2 d overlap`` (m, c, n_v) of the variance."""
+    return d[..., None] ** 2 * taus[:, None, :] + 2 * d[..., None] * overlap
+
+
+def _band_limited(lam, a, b, static, taus, low_edge_hz, base, overlap):
+    """``integral_{f_lo}^inf S df`` per unit W (m, o, n_v) of outputs that follow the road.
 
     Their velocity-driven response is ``T(s) = c / s + T_reg(s)`` with ``c = H_f(0) +
     H_r(0) != 0`` and ``T_reg = G_f + G_r e^(-s tau) + H_r(0) (e^(-s tau) - 1) / s``
@@ -171,29 +175,31 @@ def _band_limited(lam, a, b, static, taus, low_edge_hz):
     integral h^2 dt`` (Parseval) and ``integral Im(T_reg) / w dw = -pi T_reg(0) / 2``
     (``integral_0^inf sin(w t) / w dw = pi / 2``), ``T_reg(0) = -sum (a + b) / lambda -
     H_r(0) tau``; the parts below w_lo, where T_reg is smooth (its poles are the modes,
-    far above), by 16-point Gauss-Legendre.  The variance is that over pi.
+    far above), by 16-point Gauss-Legendre.  The variance is that over pi.  ``base`` and
+    ``overlap`` are :func:`_variance`'s of the same kernels.
     """
-    rear = static[:, 1] if b is not None else np.zeros(static.shape[0])
-    c = static.sum(axis=-1)[:, None]  # (m, 1)
-    d = -rear[:, None]
+    rear = static[..., 1] if b is not None else np.zeros(static.shape[:2])
+    c = static.sum(axis=-1)  # (m, o)
+    full = base if b is None else base + _window(-rear, overlap, taus)
     w_lo = 2 * np.pi * low_edge_hz
     x, wt = np.polynomial.legendre.leggauss(16)
     w = w_lo * (x + 1) / 2  # (g,)
     wt = wt * w_lo / 2
     s = 1j * w
-    out = np.empty(a.shape[:2] + (taus.shape[1],))
-    full = _variance(lam, a, b, d if b is not None else None, taus)  # (m, 1, n_v)
+    pole = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, g)
+    inverse = (1.0 / lam)[..., None]  # (m, 2n, 1)
+    Ta, zero_a = a @ pole, (a @ inverse)[..., 0]
+    if b is not None:
+        Tb, zero_b = b @ pole, (b @ inverse)[..., 0]
+    out = np.empty(full.shape)
     for v in range(taus.shape[1]):
-        tau = taus[:, v][:, None]  # (m, 1)
-        pole = 1.0 / (s[None, None, :] - lam[:, :, None])  # (m, 2n, g)
-        T = np.einsum("mck,mkg->mcg", a, pole)
-        zero = -np.einsum("mck,mk->mc", a, 1.0 / lam)
+        tau = taus[:, v, None]  # (m, 1)
+        T, zero = Ta, -zero_a
         if b is not None:
-            delay = np.exp(-s[None, :] * tau)  # (m, g)
-            T += np.einsum("mck,mkg->mcg", b, pole) * delay[:, None, :]
-            T += (rear[:, None] * (np.expm1(-s[None, :] * tau) / s[None, :]))[:, None, :]
-            zero = zero - np.einsum("mck,mk->mc", b, 1.0 / lam) - rear[:, None] * tau
-        low_power = ((T.real**2 + T.imag**2) * wt).sum(axis=-1)  # (m, 1)
+            T = (Ta + Tb * np.exp(-s * tau)[:, None, :]
+                 + rear[..., None] * (np.expm1(-s * tau) / s)[:, None, :])
+            zero = zero - zero_b - rear * tau
+        low_power = ((T.real**2 + T.imag**2) * wt).sum(axis=-1)  # (m, o)
         low_im = (T.imag / w * wt).sum(axis=-1)
         out[..., v] = (full[..., v] + c * zero.real
                        + (c**2 / w_lo - low_power + 2 * c * low_im) / np.pi)
@@ -222,20 +228,19 @@ def analytic_variances(R, P0, P1, lam, taus, velocity, weights, low_edge_hz):
         spectral method reports for it (:func:`_band_limited`).
     """
     a, b, d, finite, static, proper = _kernels(R, P0, P1, lam, velocity)
-    var = _variance(lam, a, b, d, taus)
+    base, overlap = _variance(lam, a, b, taus)
+    var = base if b is None else base + _window(d, overlap, taus)
     strict = finite  # a weighted row needs its output's full variance
     if static is not None:  # the heights that follow the road: from the band's low edge
         limited = proper & ~finite
-        rows, cols = np.nonzero(limited)
-        if rows.size:
-            var[rows, cols] = _band_limited(
-                lam[rows], a[rows, cols][:, None], None if b is None else b[rows, cols][:, None],
-                static[rows, cols], taus[rows], low_edge_hz)[:, 0]
+        if limited.any():
+            var = np.where(limited[..., None], _band_limited(
+                lam, a, b, static, taus, low_edge_hz, base, overlap), var)
         finite = finite | limited
     columns = [var]
     flags = [finite]
     for k, (mu, sigma) in weights:
         poles, front, rear = _weighted(a, b, d, lam, mu, sigma, k)
-        columns.append(_variance(poles, front, rear, None, taus))
+        columns.append(_variance(poles, front, rear, taus)[0])
         flags.append(strict[:, k:k + 1])
     return np.concatenate(columns, axis=1), np.concatenate(flags, axis=1)
