@@ -53,7 +53,7 @@ _STATIC_ZERO = 1e-8
 _POLY_ZERO = 1e-12
 
 
-def residues(model, numeric, Y, lam, V, inputs, rows):
+def residues(model, numeric, Y, lam, V, inputs, rows, Vi=None):
     """Poles' residues (m, n_out, n_in, 2n) and the polynomial part P0, P1 (m, n_out, n_in)
     of the outputs' responses to the road inputs ``inputs``: ``sum_k R_k / (s - lambda_k)
     + P0 + s P1``.
@@ -65,6 +65,7 @@ def residues(model, numeric, Y, lam, V, inputs, rows):
     ``(Yq + lambda_k Yqd + lambda_k^2 Yqdd) rho_k`` plus the polynomial part ``P0 + s P1``
     from ``U W^T = 0``, ``U Lambda W^T = M^-1`` and ``U Lambda^2 W^T = -M^-1 C M^-1``:
     ``P0 = D0 + Yqd M^-1 E1 + Yqdd M^-1 (E0 - C M^-1 E1)``, ``P1 = D1 + Yqdd M^-1 E1``.
+    ``Vi``: ``V^-1`` when it is at hand.
     """
     n = numeric.M.shape[-1]
     M, C = numeric.M[rows], numeric.C[rows]
@@ -73,7 +74,7 @@ def residues(model, numeric, Y, lam, V, inputs, rows):
     E0, E1 = numeric.E_road[rows][..., cols], numeric.E_road_vel[rows][..., cols]
     D0, D1 = Y["road"][rows][..., cols], Y["road_vel"][rows][..., cols]
     Yq, Yqd, Yqdd = Y["q"][rows], Y["qd"][rows], Y["qdd"][rows]
-    Vi = np.linalg.inv(V)
+    Vi = np.linalg.inv(V) if Vi is None else Vi
     U, Wt = V[:, :n, :], Vi[:, :, n:] @ Minv  # (m, n, 2n), (m, 2n, n)
     lr = lam[:, None, :]  # (m, 1, 2n)
     coef = Yq @ U + lr * (Yqd @ U) + lr**2 * (Yqdd @ U)  # (m, n_out, 2n)

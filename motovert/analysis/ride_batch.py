@@ -40,7 +40,7 @@ from motovert.analysis._batch import (
     evaluate_chunk,
     mark_rate_spread,
 )
-from motovert.analysis.modal_batch import state_eigenvalues, state_matrix_stack
+from motovert.analysis.modal_batch import state_matrix_stack
 from motovert.analysis.ride_analytic import analytic_variances, residues, weighting_poles
 from motovert.analysis.ride_setup import check_speeds, road_values, setup_ride, wheel_key
 from motovert.analysis.ride_spectral import (
@@ -176,7 +176,10 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
     with overflow_guard(V, gds, setup.waviness, band_hz, None):
         for start, stop in chunk_bounds(n, chunk_size):
             numeric, code = evaluate_chunk(model, checked, start, stop)
-            lam = state_eigenvalues(numeric.M, numeric.C, numeric.K)
+            A = state_matrix_stack(numeric.M, numeric.C, numeric.K)
+            # the closed form needs the eigenvectors: one eig serves the checks as well
+            eig = np.linalg.eig(A) if method == "analytic" else None
+            lam = np.linalg.eigvals(A) if eig is None else eig[0]
             code = mark_rate_spread(code, np.abs(lam))
             code[(code == 0) & _unstable(lam)] = _UNSTABLE
             failure[start:stop] = code
@@ -187,7 +190,7 @@ def ride_batch(model, params=None, *, samples, road_classes="C", speeds=20.0, gd
                      lam, start)
             spectral = [(setup, ok)]
             if method == "analytic":
-                spectral = _analytic(setup, chunk, ok, V, gds, columns, rms)
+                spectral = _analytic(setup, chunk, eig, ok, V, gds, columns, rms)
             for part_setup, rows in spectral:
                 _spectral(part_setup, chunk, rows, (base_grid, band_hz, ppd), V, gds, rms)
     weighted = {c: rms.pop(c, None) for c in ("weighted_acc_wk", "weighted_acc_we")}
@@ -229,7 +232,7 @@ def _restricted(setup, columns):
     return replace(setup, outputs=outputs, comfort_output=comfort, pitch_output=pitch)
 
 
-def _analytic(setup, chunk, ok, V, gds, columns, rms):
+def _analytic(setup, chunk, eig, ok, V, gds, columns, rms):
     """Fill ``rms`` of the rows ``ok`` by the closed-form variances; returns the
     ``[(setup, rows)]`` left to the spectral path: nearly defective sets (all columns) and
     the columns with an improper response (no finite variance at high frequency)."""
@@ -239,15 +242,22 @@ def _analytic(setup, chunk, ok, V, gds, columns, rms):
     if ok.size == 0:
         return []
     front, rear, single = setup.plant.roads
-    M, C, K = numeric.M[ok], numeric.C[ok], numeric.K[ok]
-    lam, vec = np.linalg.eig(state_matrix_stack(M, C, K))
-    good = np.linalg.cond(vec) < EIG_COND_LIMIT
+    lam, vec = eig[0][ok], eig[1][ok]
+    try:
+        vi = np.linalg.inv(vec)
+        # cond(V) bounded by |V|_F |V^-1|_F (at most 2n times the 2-norm one, which the
+        # frequency module tests): no SVD per set, a few more sets to the solve at most
+        cond = np.linalg.norm(vec, axis=(-2, -1)) * np.linalg.norm(vi, axis=(-2, -1))
+    except np.linalg.LinAlgError:  # an exactly defective set spoils the stacked inverse
+        vi, cond = None, np.linalg.cond(vec)
+    good = cond < EIG_COND_LIMIT
     rows, lam, vec = ok[good], lam[good], vec[good]
+    vi = np.linalg.inv(vec) if vi is None else vi[good]
     spectral = [(setup, ok[~good])] if not good.all() else []
     if rows.size == 0:
         return spectral
     R, P0, P1 = residues(model, numeric, _output_rows(model, Y, setup.outputs), lam, vec,
-                         [front] if rear is None else [front, rear], rows)
+                         [front] if rear is None else [front, rear], rows, vi)
     taus = (np.zeros((rows.size, V.size)) if rear is None else
             wheelbase[rows][:, None] / V[None, :])
     weights = [(setup.outputs.index(o), weighting_poles(w))
