@@ -389,14 +389,25 @@ def _assign(first, second, real_pair, Cm, Km):
     rows = np.flatnonzero(real_pair[:, -1])
     if rows.size:
         projection[rows, -1] += _projection(second[rows, -1:], Cm[rows], Km[rows])[:, 0]
-    perms = np.array(list(permutations(range(n))))  # the order modal_analysis searches
-    scores = projection[:, np.arange(n), perms].sum(axis=-1)  # (m, n!)
-    best = np.argmax(scores, axis=-1)
-    top = np.sort(scores, axis=-1)
-    sure = np.isfinite(top[:, -1])
-    if perms.shape[0] > 1:
-        sure &= top[:, -1] - top[:, -2] > _MARGIN
-    return perms[best], sure
+    # where each pair's own best mode is a different one, that is the best assignment, and
+    # any other loses at least the smallest gap of a pair to its second-best mode
+    ranked = np.sort(projection, axis=-1)
+    direct = np.argmax(projection, axis=-1)
+    order = direct.copy()
+    gap = ranked[..., -1] - ranked[..., -2] if n > 1 else np.isfinite(ranked[..., 0]) * np.inf
+    sure = (np.all(np.sort(direct, axis=-1) == np.arange(n), axis=-1)
+            & np.all(gap > _MARGIN, axis=-1))
+    rest = np.flatnonzero(~sure)
+    if rest.size:  # the search modal_analysis makes, in its order
+        perms = np.array(list(permutations(range(n))))
+        scores = projection[rest][:, np.arange(n), perms].sum(axis=-1)  # (r, n!)
+        top = np.sort(scores, axis=-1)
+        order[rest] = perms[np.argmax(scores, axis=-1)]
+        ok = np.isfinite(top[:, -1])
+        if perms.shape[0] > 1:
+            ok &= top[:, -1] - top[:, -2] > _MARGIN
+        sure[rest] = ok
+    return order, sure
 
 
 def _fill(values, rows, w2, a, b):
