@@ -220,9 +220,14 @@ def _inverse(M):
 def state_matrix_stack(M, C, K):
     """The state matrices ``[[0, I], [-M^-1 K, -M^-1 C]]`` (m, 2n, 2n) of a stack of sets."""
     m, n = M.shape[0], M.shape[-1]
-    Minv = _inverse(M)
     A = np.zeros((m, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
+    if np.all((M == 0) | np.eye(n, dtype=bool)):  # diagonal M: rows scaled, no products
+        scale = -1.0 / np.einsum("...ii->...i", M)[..., :, None]
+        np.multiply(K, scale, out=A[:, n:, :n])
+        np.multiply(C, scale, out=A[:, n:, n:])
+        return A
+    Minv = _inverse(M)
     A[:, n:, :n] = -Minv @ K
     A[:, n:, n:] = -Minv @ C
     return A
