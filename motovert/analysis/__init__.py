@@ -10,7 +10,8 @@
 * :mod:`~motovert.analysis.weighting`: the ISO 2631-1 frequency weightings;
 * :mod:`~motovert.analysis.comfort`: the comfort point, reactions, time-signal comfort;
 * :mod:`~motovert.analysis.modal_batch` and :mod:`~motovert.analysis.ride_batch`: the modes
-  and the ride metrics of many parameter sets at once.
+  and the ride metrics of many parameter sets at once (the ride's closed-form variances in
+  :mod:`~motovert.analysis.ride_analytic`).
 
 The public paths :mod:`motovert.frequency`, :mod:`motovert.ride` and
 :mod:`motovert.comfort` re-export them.
