@@ -12,9 +12,11 @@ with stacked numpy linear algebra instead of a Python loop:
 3. The damped eigenvalues of the first-order state matrix (``numpy.linalg.eigvals``, no
    eigenvectors).  ``modal_analysis`` assigns them to the undamped modes by the modal
    projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector, ``eta = phi^T M v``; in modal
-   coordinates ``v = phi x`` that is ``x`` itself, the null vector of
-   ``lambda^2 I + lambda phi^T C phi + phi^T K phi``, found here by one step of inverse
-   iteration (a stacked complex n x n solve) rather than by the full eigenvector problem.
+   coordinates ``v = phi x`` that is ``x`` itself, the null vector of the complex
+   symmetric ``Q = lambda^2 I + lambda phi^T C phi + phi^T K phi``, whose adjugate is
+   ``c x x^T``: the shares ``|x_j|^2 / sum |x|^2`` are Q's principal cofactors over their
+   sum, products of whole arrays with no eigenvector (one step of inverse iteration where
+   the cofactors are too small to trust).
    The assignment maximising the summed projection is the same permutation search.
 
 One overdamped mode (two real roots) is paired as ``modal_analysis`` pairs them.  A set where
@@ -46,6 +48,13 @@ _MARGIN = 1e-6
 #: Relative shift of the inverse iteration, so the solve never meets an exactly singular
 #: matrix; it perturbs the null vector by ~shift / gap, negligible against _MARGIN.
 _SHIFT = 1e-10
+#: Principal cofactors summing to less than this times ``|Q|_F^(n-1)`` are not trusted:
+#: their round-off is a few eps times that scale (a Laplace expansion of n - 1 <= 5
+#: rows), so above it the projections carry errors below ~1e-9, far inside _MARGIN.
+_COFACTOR_FLOOR = 1e-6
+#: Sets per block of the cofactor null vectors: the ~100 intermediate (block, n) arrays
+#: stay in the cache (at 20 000 sets they took 4x longer than the arithmetic).
+_BLOCK = 1024
 #: Beyond this many modes the permutation search (n! candidates) is left to the one-set path.
 _MAX_PERMUTED = 6
 
@@ -208,15 +217,25 @@ def _inverse(M):
     return np.eye(n) / np.einsum("...ii->...i", M)[..., None, :]
 
 
-def state_eigenvalues(M, C, K):
-    """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
+def state_matrix_stack(M, C, K):
+    """The state matrices ``[[0, I], [-M^-1 K, -M^-1 C]]`` (m, 2n, 2n) of a stack of sets."""
     m, n = M.shape[0], M.shape[-1]
-    Minv = _inverse(M)
     A = np.zeros((m, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
+    if np.all((M == 0) | np.eye(n, dtype=bool)):  # diagonal M: rows scaled, no products
+        scale = -1.0 / np.einsum("...ii->...i", M)[..., :, None]
+        np.multiply(K, scale, out=A[:, n:, :n])
+        np.multiply(C, scale, out=A[:, n:, n:])
+        return A
+    Minv = _inverse(M)
     A[:, n:, :n] = -Minv @ K
     A[:, n:, n:] = -Minv @ C
-    return np.linalg.eigvals(A)
+    return A
+
+
+def state_eigenvalues(M, C, K):
+    """Eigenvalues (m, 2n) of ``[[0, I], [-M^-1 K, -M^-1 C]]`` for a stack of sets."""
+    return np.linalg.eigvals(state_matrix_stack(M, C, K))
 
 
 def _chunk_modes(M, C, K, coords, code):
@@ -238,12 +257,15 @@ def _chunk_modes(M, C, K, coords, code):
     fast &= (code == 0) & (n <= _MAX_PERMUTED)
     if fast.any():
         idx = np.flatnonzero(fast)
-        Cm = np.swapaxes(phi[idx], -1, -2) @ C[idx] @ phi[idx]
-        Km = np.swapaxes(phi[idx], -1, -2) @ K[idx] @ phi[idx]
-        order, sure = _assign(first[idx], second[idx], real_pair[idx], Cm, Km)
+        sel = slice(None) if idx.size == m else idx  # no copies when every row is fast
+        p = phi[sel]
+        pt = np.swapaxes(p, -1, -2)
+        Cm, Km = pt @ C[sel] @ p, pt @ K[sel] @ p
+        first, second = first[sel], second[sel]
+        order, sure = _assign(first, second, real_pair[sel], Cm, Km)
         rows = np.arange(idx.size)[:, None]
-        a, b = np.empty_like(first[idx]), np.empty_like(first[idx])
-        a[rows, order], b[rows, order] = first[idx], second[idx]
+        a, b = np.empty_like(first), np.empty_like(first)
+        a[rows, order], b[rows, order] = first, second
         _fill(values, idx[sure], w2[idx[sure]], a[sure], b[sure])
         fast[idx[~sure]] = False
     named = good & (code == 0)
@@ -291,17 +313,73 @@ def _shares(M, phi):
 
 def _projection(roots, Cm, Km):
     """Modal projection ``|x_j|^2 / sum |x|^2`` (m, n roots, n modes) of each root's
-    eigenvector: the null vector x of ``lambda^2 I + lambda Cm + Km``, by inverse iteration."""
+    eigenvector: the null vector x of ``Q = lambda^2 I + lambda Cm + Km``.
+
+    Q is complex symmetric and of rank n - 1, so its adjugate is ``c x x^T``: the principal
+    cofactors are ``c x_j^2`` and the projections ``|cof_j| / sum |cof|``, with no
+    eigenvector and no LAPACK call per root (a stacked solve costs ~1 us per root; these
+    are a few dozen products of whole arrays).  Where the cofactors are not clear of their
+    round-off (``sum |cof| <= `` :data:`_COFACTOR_FLOOR` ``|Q|^(n-1)``: a nearly double
+    root) the null vector is found by one step of inverse iteration instead.
+    """
     m, r = roots.shape
-    n = Cm.shape[-1]
-    lam = (roots * (1 + _SHIFT))[..., None, None]
-    Q = lam * Cm[:, None]  # (m, r, n, n): one temporary, the rest in place
-    Q += Km[:, None]
-    diagonal = np.einsum("...ii->...i", Q)  # a writable view of the diagonals
-    diagonal += lam[..., 0] ** 2
-    x = np.linalg.solve(Q, np.ones((m, r, n, 1), complex))[..., 0]
-    power = np.abs(x) ** 2
+    if Cm.shape[-1] == 1:  # one mode: all of every root
+        return np.ones((m, r, 1))
+    power = np.empty((m, r, Cm.shape[-1]))
+    for start in range(0, m, _BLOCK):  # blocks small enough for the cache
+        part = slice(start, start + _BLOCK)
+        power[part] = _block_power(roots[part], Cm[part], Km[part])
     return power / power.sum(axis=-1, keepdims=True)
+
+
+def _block_power(lam, Cm, Km):
+    """``|x|^2`` (m, r, n), up to a factor per root, of one block (see :func:`_projection`)."""
+    n = Cm.shape[-1]
+    Cm, Km = np.moveaxis(Cm, 0, -1)[..., None], np.moveaxis(Km, 0, -1)[..., None]
+    # Q[a][b]: (m, r) arrays; Q is symmetric, each off-diagonal entry computed once
+    Q = [[None] * n for _ in range(n)]
+    for a in range(n):
+        Q[a][a] = lam * (lam + Cm[a, a]) + Km[a, a]
+        for b in range(a + 1, n):
+            Q[a][b] = Q[b][a] = lam * Cm[a, b] + Km[a, b]
+    power = np.abs(np.stack(_principal_cofactors(Q), axis=-1))
+    # |Q|_F <= |lambda|^2 sqrt(n) + |lambda| |Cm|_F + |Km|_F: a bound, so the floor only
+    # grows (more roots to the inverse iteration, none trusted wrongly)
+    r = np.abs(lam)
+    norm = (r**2 * np.sqrt(n) + r * np.sqrt((Cm**2).sum(axis=(0, 1)))
+            + np.sqrt((Km**2).sum(axis=(0, 1))))
+    size = norm ** (n - 1)
+    redo = ~(power.sum(axis=-1) > _COFACTOR_FLOOR * size)
+    if redo.any():  # inverse iteration, shifted off the exactly singular matrix
+        rows, cols = np.nonzero(redo)
+        Qs = np.moveaxis(np.array([[Q[a][b][rows, cols] for b in range(n)]
+                                   for a in range(n)]), -1, 0)
+        Qs += (_SHIFT * lam[rows, cols] ** 2)[:, None, None] * np.eye(n)
+        v = np.linalg.solve(Qs, np.ones((rows.size, n, 1), complex))[..., 0]
+        power[rows, cols] = v.real**2 + v.imag**2
+    return power
+
+
+def _principal_cofactors(Q):
+    """``det(Q without row and column j)`` for each j, Q given as nested lists of
+    equal-shaped arrays: Laplace expansion along the first remaining row, every minor
+    computed once (n <= :data:`_MAX_PERMUTED`)."""
+    n = len(Q)
+    memo = {}
+
+    def det(rows, cols):
+        if len(rows) == 1:
+            return Q[rows[0]][cols[0]]
+        if (rows, cols) not in memo:
+            total = None
+            for k, c in enumerate(cols):
+                term = Q[rows[0]][c] * det(rows[1:], cols[:k] + cols[k + 1:])
+                total = term if total is None else total + term if k % 2 == 0 else total - term
+            memo[rows, cols] = total
+        return memo[rows, cols]
+
+    every = tuple(range(n))
+    return [det(every[:j] + every[j + 1:], every[:j] + every[j + 1:]) for j in range(n)]
 
 
 def _assign(first, second, real_pair, Cm, Km):
@@ -316,14 +394,25 @@ def _assign(first, second, real_pair, Cm, Km):
     rows = np.flatnonzero(real_pair[:, -1])
     if rows.size:
         projection[rows, -1] += _projection(second[rows, -1:], Cm[rows], Km[rows])[:, 0]
-    perms = np.array(list(permutations(range(n))))  # the order modal_analysis searches
-    scores = projection[:, np.arange(n), perms].sum(axis=-1)  # (m, n!)
-    best = np.argmax(scores, axis=-1)
-    top = np.sort(scores, axis=-1)
-    sure = np.isfinite(top[:, -1])
-    if perms.shape[0] > 1:
-        sure &= top[:, -1] - top[:, -2] > _MARGIN
-    return perms[best], sure
+    # where each pair's own best mode is a different one, that is the best assignment, and
+    # any other loses at least the smallest gap of a pair to its second-best mode
+    ranked = np.sort(projection, axis=-1)
+    direct = np.argmax(projection, axis=-1)
+    order = direct.copy()
+    gap = ranked[..., -1] - ranked[..., -2] if n > 1 else np.isfinite(ranked[..., 0]) * np.inf
+    sure = (np.all(np.sort(direct, axis=-1) == np.arange(n), axis=-1)
+            & np.all(gap > _MARGIN, axis=-1))
+    rest = np.flatnonzero(~sure)
+    if rest.size:  # the search modal_analysis makes, in its order
+        perms = np.array(list(permutations(range(n))))
+        scores = projection[rest][:, np.arange(n), perms].sum(axis=-1)  # (r, n!)
+        top = np.sort(scores, axis=-1)
+        order[rest] = perms[np.argmax(scores, axis=-1)]
+        ok = np.isfinite(top[:, -1])
+        if perms.shape[0] > 1:
+            ok &= top[:, -1] - top[:, -2] > _MARGIN
+        sure[rest] = ok
+    return order, sure
 
 
 def _fill(values, rows, w2, a, b):
