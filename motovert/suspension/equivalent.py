@@ -33,9 +33,7 @@ import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-import control
 import numpy as np
-from scipy import special
 
 from motovert._validate import check_count, check_positive
 from motovert.errors import ConvergenceError, InputError
@@ -57,6 +55,8 @@ def _phi(z):
 
 
 def _Phi(z):
+    from scipy import special  # here: importing scipy.special would slow every CLI start
+
     return 0.5 * special.erfc(-z / math.sqrt(2))
 
 
@@ -211,6 +211,8 @@ class EquivalentResult:
 
 def _corner_system(model, pset, edges):
     """A state space from the road inputs to every corner's deflection and its rate."""
+    import control  # here, not at the top: the CLI's linear subcommands import this module
+
     from motovert.lti import realisation
 
     numeric = model.numeric(pset)
