@@ -155,3 +155,94 @@ def test_a_deferred_figure_whose_child_fails_is_built_here():
         data = jobs.resolve(token)
     assert built == [here]  # the child's attempt failed; built again here, once
     assert data == encode_png(make, 60)
+
+
+class _Ctx:
+    """The part of the report's Context a section worker touches: the summary lines."""
+
+    def __init__(self):
+        self.summary = [("earlier", "Earlier", "a line from before the fork")]
+
+
+def _section(seed):
+    def build(ctx):
+        ctx.summary.append((f"s{seed}", "Line", f"section {seed}"))
+        return f"<p>{seed}</p>" + figure(lambda: _figure(seed), "c"), {"seed": seed}
+
+    return build
+
+
+def test_a_section_worker_returns_what_this_process_computes():
+    sections = [("a", _section(10)), ("b", _section(11))]
+    expected = {}
+    for anchor, build in sections:
+        ctx = _Ctx()
+        html, data = build(ctx)
+        expected[anchor] = (html, data, ctx.summary[1:])
+    ctx = _Ctx()
+    with parallel_figures(jobs=2) as jobs:
+        handle = jobs.submit_sections(sections, ctx)
+        assert handle is not None and jobs.workers == [handle[0]]
+        got = jobs.collect_sections(handle)
+        assert not jobs.workers
+    assert got == expected  # figures included: the worker's children drew the same PNGs
+    assert len(ctx.summary) == 1  # the worker added its lines to its own copy only
+
+
+def test_a_failing_worker_gives_none_and_one_job_starts_none(monkeypatch):
+    here = os.getpid()
+
+    def fails_in_child(ctx):
+        if os.getpid() != here:
+            raise RuntimeError("computing failed in the worker")
+        return "", {}
+
+    with parallel_figures(jobs=2) as jobs:
+        handle = jobs.submit_sections([("a", fails_in_child)], _Ctx())
+        assert handle is not None
+        assert jobs.collect_sections(handle) is None
+    with parallel_figures(jobs=1) as jobs:
+        assert jobs.submit_sections([("a", _section(12))], _Ctx()) is None
+    monkeypatch.setattr(rendering, "SECTION_TIMEOUT_S", 0.0)  # a hung worker is stopped
+    with parallel_figures(jobs=2) as jobs:
+        handle = jobs.submit_sections([("a", _section(13))], _Ctx())
+        assert jobs.collect_sections(handle) is None
+        with pytest.raises(ChildProcessError):
+            os.waitpid(handle[0], os.WNOHANG)
+
+
+def _page(monkeypatch, jobs, *, only=None, fail_worker=False):
+    """The report of the quarter car (its time stamp cut), sections ``only`` (default all)."""
+    import re
+
+    from motovert import report
+
+    monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", str(jobs))
+    here = os.getpid()
+    sections = []
+    for anchor, heading, build in report.SECTIONS:
+        if only is not None and anchor not in only:
+            continue
+        if fail_worker:  # raises in the worker: the section is then computed here
+            def guarded(ctx, build=build):
+                if os.getpid() != here:
+                    raise RuntimeError("worker failed")
+                return build(ctx)
+            sections.append((anchor, heading, guarded))
+        else:
+            sections.append((anchor, heading, build))
+    monkeypatch.setattr(report, "SECTIONS", sections)
+    html, data = report.build_report("quarter_car")
+    return re.sub(r"\d{4}-\d\d-\d\d \d\d:\d\d UTC", "", html), data
+
+
+def test_the_report_is_the_same_computed_here_or_partly_by_a_worker(monkeypatch):
+    # Sections of both kinds, with figures, summary lines and tables; the whole report
+    # (worker by default) is checked number by number in tests/test_report.py.
+    only = ("parameters", "modes", "ride", "active")
+    assert _page(monkeypatch, 2, only=only) == _page(monkeypatch, 1, only=only)
+
+
+def test_the_sections_of_a_failed_worker_are_computed_here(monkeypatch):
+    only = ("parameters", "ride")  # ride: a worker's section
+    assert _page(monkeypatch, 2, only=only, fail_worker=True) == _page(monkeypatch, 1, only=only)

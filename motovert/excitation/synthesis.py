@@ -30,7 +30,6 @@ __all__ = [
 import math
 
 import numpy as np
-from scipy import signal
 
 from motovert._validate import (
     check_choice,
@@ -362,6 +361,8 @@ def shaping_filter_psd(freq_hz, speed, gd_n0, cutoff_n=0.01, n0=N0):
 
 def _filter_samples(n_samples, dt, a, b, rng):
     """Exact discretisation of z' = -a z + b w, started in its stationary distribution."""
+    from scipy import signal  # here: importing scipy.signal costs ~1.5 s (scipy.stats)
+
     phi = math.exp(-a * dt)
     stationary = b * b / (2 * a)
     innovation = stationary * -math.expm1(-2 * a * dt)  # b^2 (1 - e^{-2 a dt}) / (2 a)

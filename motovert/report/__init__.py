@@ -16,7 +16,12 @@ from motovert.report.rendering import parallel_figures
 from motovert.report.sections import SECTIONS, Context
 from motovert.report.writer import check_target, dumps, write_outputs
 
-__all__ = ["build_report", "write_report", "render_summary", "Context"]
+__all__ = ["build_report", "write_report", "render_summary", "Context", "WORKER_SECTIONS"]
+
+#: Sections computed by a forked worker while this process computes the others (where
+#: fork is available): they need python-control and scipy.signal, whose imports alone
+#: take as long as every other section, and nothing of the other sections.
+WORKER_SECTIONS = frozenset({"ride", "bump", "rider", "active", "tuning"})
 
 
 def build_report(model="motorcycle", params=None, *, progress=None, **settings):
@@ -41,14 +46,25 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
 
     model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
-    rendered, data = [], {}
+    import matplotlib.pyplot  # noqa: F401 - before any fork: every process needs it
+
+    built = {}  # anchor -> (html, data, summary lines)
     with parallel_figures() as figures:  # figures drawn on the other cores meanwhile
+        handle = figures.submit_sections(
+            [(a, build) for a, _, build in SECTIONS if a in WORKER_SECTIONS], ctx)
         for i, (anchor, heading, build) in enumerate(SECTIONS):
             if progress:
                 progress(i + 1, len(SECTIONS), heading)
-            html, numbers = build(ctx)
-            rendered.append((anchor, heading, html))
-            data[anchor] = numbers
+            if handle is None or anchor not in WORKER_SECTIONS:
+                built[anchor] = _build(build, ctx)
+        if handle is not None:
+            done = figures.collect_sections(handle) or {}
+            for anchor, _, build in SECTIONS:  # a worker that failed: computed here
+                if anchor not in built:
+                    built[anchor] = done[anchor] if anchor in done else _build(build, ctx)
+        ctx.summary = [line for anchor, _, _ in SECTIONS for line in built[anchor][2]]
+        rendered = [(a, h, built[a][0]) for a, h, _ in SECTIONS]
+        data = {a: built[a][1] for a, _, _ in SECTIONS}
         summary = render_summary(ctx.summary)
         stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
         meta = (f"model {model.name}, parameter set '{ctx.params.name}'; motovert "
@@ -58,6 +74,13 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     items = [{"section": a, "label": label, "html": text} for a, label, text in ctx.summary]
     return whole, {"model": model.name, "params": ctx.params.name, "summary": items,
                   "sections": data}
+
+
+def _build(build, ctx):
+    """``(html, data, summary lines)`` of one section computed here."""
+    start = len(ctx.summary)
+    html, data = build(ctx)
+    return html, data, ctx.summary[start:]
 
 
 def render_summary(items):

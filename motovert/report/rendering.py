@@ -14,6 +14,12 @@ child fails or hangs, the figure is drawn in this process instead: the page is t
 same either way, only slower.  A process running other threads (a notebook kernel)
 is never forked.  ``MOTOVERT_FIGURE_JOBS=1`` (or 0) draws every figure in
 this process; the default is one job per available core.
+
+Whole sections can go to a child the same way (:meth:`FigureJobs.submit_sections`):
+the report's sections that need python-control and scipy.signal (whose imports are
+about a third of the report's time) are computed there while this process computes the
+others, and come back pickled; a worker that fails or hangs has its sections computed
+here instead.
 """
 
 import base64
@@ -21,6 +27,7 @@ import contextlib
 import gc
 import io
 import os
+import pickle
 import shutil
 import signal
 import tempfile
@@ -32,6 +39,11 @@ __all__ = ["png_base64", "parallel_figures", "FigureJobs", "encode_png"]
 #: A child still drawing after this many seconds is stopped and the figure drawn here
 #: (the largest report figure takes about 1 s of CPU; this only guards against a hang).
 CHILD_TIMEOUT_S = 120.0
+
+#: A section worker still computing after this many seconds is stopped and its sections
+#: computed here (they take a few seconds of CPU; this only guards against a hang on a
+#: heavily loaded machine).
+SECTION_TIMEOUT_S = 600.0
 
 _ACTIVE = None  # the FigureJobs of the innermost parallel_figures(), if any
 
@@ -90,6 +102,7 @@ class FigureJobs:
         self.jobs = jobs if hasattr(os, "fork") else 0
         self.pending = {}
         self.done = {}  # placeholder -> PNG (base64) of the figures drawn
+        self.workers = []  # pids of section workers still to collect
         self._folder = None
         self._count = 0
 
@@ -98,17 +111,11 @@ class FigureJobs:
 
         ``fig``: a Figure, or a callable building one (then built in the child).
         """
-        if self.jobs < 2 or threading.active_count() > 1:
-            # Fork only a single-threaded process: another thread (a notebook kernel's)
-            # may hold a lock the child would then wait on for ever.
+        if not self._may_fork():
             return encode_png(fig, dpi)
         while len(self.pending) >= self.jobs:
             self._finish(next(iter(self.pending)))
-        if self._folder is None:
-            self._folder = tempfile.mkdtemp(prefix="motovert-figures-")
-        self._count += 1
-        token = f"\x00motovert-figure-{os.getpid()}-{self._count}\x00"
-        path = os.path.join(self._folder, f"{self._count}.png")
+        token, path = self._slot("png")
         try:
             pid = os.fork()
         except OSError:
@@ -128,9 +135,67 @@ class FigureJobs:
         self.pending[token] = (pid, path, fig, dpi)
         return token
 
-    def _wait(self, pid):
-        """True if child ``pid`` exited cleanly within :data:`CHILD_TIMEOUT_S`."""
-        deadline = time.monotonic() + CHILD_TIMEOUT_S
+    def _may_fork(self):
+        # Fork only a single-threaded process: another thread (a notebook kernel's)
+        # may hold a lock the child would then wait on for ever.
+        return self.jobs >= 2 and threading.active_count() == 1
+
+    def _slot(self, suffix):
+        """A new placeholder token and the temporary file its child writes."""
+        if self._folder is None:
+            self._folder = tempfile.mkdtemp(prefix="motovert-figures-")
+        self._count += 1
+        token = f"\x00motovert-figure-{os.getpid()}-{self._count}\x00"
+        return token, os.path.join(self._folder, f"{self._count}.{suffix}")
+
+    def submit_sections(self, sections, ctx):
+        """Compute ``sections`` (``(anchor, build)`` pairs) in a forked worker meanwhile.
+
+        The worker runs each ``build(ctx)`` in turn on its copy of ``ctx``, its figures
+        drawn by children of its own, and pickles ``{anchor: (html, data, summary)}``
+        (``summary``: the lines the section added to ``ctx.summary``).  Returns a handle
+        for :meth:`collect_sections`, or None if no worker was started (then compute the
+        sections here).
+        """
+        if not sections or not self._may_fork():
+            return None
+        _, path = self._slot("pickle")
+        try:
+            pid = os.fork()
+        except OSError:
+            return None
+        if pid == 0:  # the worker: compute, write, leave without the parent's exit code
+            code = 1
+            try:
+                _work(sections, ctx, path, self.jobs)
+                code = 0
+            except BaseException:  # noqa: BLE001 - any failure: the parent computes them
+                pass
+            finally:
+                os._exit(code)
+        self.workers.append(pid)
+        return pid, path
+
+    def collect_sections(self, handle):
+        """``{anchor: (html, data, summary)}`` of a worker, or None if it failed or hung."""
+        if handle is None:
+            return None
+        pid, path = handle
+        ok = self._wait(pid, SECTION_TIMEOUT_S)
+        self.workers.remove(pid)
+        if not ok:
+            return None
+        try:
+            with open(path, "rb") as f:
+                return pickle.load(f)  # noqa: S301 - our own child's file, in our own folder
+        except (OSError, EOFError, pickle.UnpicklingError):
+            return None
+
+    def _wait(self, pid, timeout=None):
+        """True if child ``pid`` exited cleanly within ``timeout`` [s] (default
+        :data:`CHILD_TIMEOUT_S`); a child still running then is stopped."""
+        timeout = CHILD_TIMEOUT_S if timeout is None else timeout
+        deadline = time.monotonic() + timeout
         delay = 0.002
         while True:
             done, status = os.waitpid(pid, os.WNOHANG)
@@ -174,10 +239,32 @@ class FigureJobs:
         """Stop children still drawing and remove the temporary files."""
         for pid, *_ in self.pending.values():
             self._stop(pid)
+        for pid in self.workers:
+            self._stop(pid)
         self.pending.clear()
+        self.workers.clear()
         if self._folder is not None:
             shutil.rmtree(self._folder, ignore_errors=True)
             self._folder = None
+
+
+def _work(sections, ctx, path, jobs):
+    """The body of a section worker (a forked child): compute, resolve, pickle to ``path``."""
+    global _ACTIVE
+    _ACTIVE = own = FigureJobs(jobs)  # the parent's pending children are not ours to wait on
+    try:
+        results = {}
+        for anchor, build in sections:
+            start = len(ctx.summary)
+            html, data = build(ctx)
+            results[anchor] = (html, data, ctx.summary[start:])
+        results = {a: (own.resolve(h), d, s) for a, (h, d, s) in results.items()}
+    finally:
+        own.close()
+    partial = path + ".part"
+    with open(partial, "wb") as f:
+        pickle.dump(results, f, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(partial, path)  # the parent never reads a half-written file
 
 
 @contextlib.contextmanager
