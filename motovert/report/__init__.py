@@ -12,7 +12,7 @@ from pathlib import Path
 
 import motovert
 from motovert.report.html import escape, page
-from motovert.report.rendering import parallel_figures
+from motovert.report.rendering import REPORT_RC, parallel_figures
 from motovert.report.sections import SECTIONS, Context
 from motovert.report.writer import check_target, dumps, write_outputs
 
@@ -46,10 +46,12 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
 
     model = as_model(model)
     ctx = Context(model=model, params=model.params(params), **settings)
-    import matplotlib.pyplot  # noqa: F401 - before any fork: every process needs it
+    import matplotlib  # before any fork: every process needs it
+    import matplotlib.pyplot  # noqa: F401
 
     built = {}  # anchor -> (html, data, summary lines)
-    with parallel_figures() as figures:  # figures drawn on the other cores meanwhile
+    with (matplotlib.rc_context(REPORT_RC),  # inherited by every child forked inside
+          parallel_figures() as figures):  # figures drawn on the other cores meanwhile
         handle = figures.submit_sections(
             [(a, build) for a, _, build in SECTIONS if a in WORKER_SECTIONS], ctx)
         for i, (anchor, heading, build) in enumerate(SECTIONS):

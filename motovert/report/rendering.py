@@ -34,7 +34,7 @@ import tempfile
 import threading
 import time
 
-__all__ = ["png_base64", "parallel_figures", "FigureJobs", "encode_png"]
+__all__ = ["png_base64", "parallel_figures", "FigureJobs", "encode_png", "REPORT_RC"]
 
 #: A child still drawing after this many seconds is stopped and the figure drawn here
 #: (the largest report figure takes about 1 s of CPU; this only guards against a hang).
@@ -47,6 +47,13 @@ SECTION_TIMEOUT_S = 600.0
 
 _ACTIVE = None  # the FigureJobs of the innermost parallel_figures(), if any
 
+
+#: matplotlib settings the report draws with.  ``axes.titley`` fixed at the top of the
+#: axes skips matplotlib's search for a title position clear of top tick labels and
+#: offset texts (a tight bounding box of every y axis per titled axes, each draw): the
+#: report's figures have none there, so their PNGs are byte for byte the same, drawn
+#: sooner.
+REPORT_RC = {"axes.titley": 1.0}
 
 #: zlib level of the PNGs: 3 compresses a report figure in half the time of the default
 #: 6, for files about 5 % larger.
