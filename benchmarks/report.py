@@ -4,10 +4,11 @@ Prints, best of ``--repeat`` (default 3), wall and CPU seconds of:
 
 * ``motovert report`` as a user runs it (a fresh interpreter: import, compute, render,
   write), the number issue 12 asks to be <= 4 s wall on the 2-core development machine,
-  with its figures drawn by forked children (the default) and, as the baseline of the
-  same run, all in one process (``MOTOVERT_FIGURE_JOBS=1``).  CPU is split into the
-  report process's own (its critical path: what an idle 2-core machine waits for at
-  least) and its children's (the figures drawn meanwhile);
+  with its figures drawn by forked children and the sections that need python-control
+  computed by a forked worker (the default) and, as the baseline of the same run, all
+  in one process (``MOTOVERT_FIGURE_JOBS=1``).  CPU is split into the report process's
+  own and its children's (the worker, the figures drawn meanwhile); on 2 idle cores the
+  wall time is at least half their sum;
 * ``build_report`` in this process (imports done), figures drawn in this process;
 * the analyses alone (the same calls the sections make, no rendering): the floor
   the report cannot go below without faster analyses;
@@ -16,7 +17,10 @@ Prints, best of ``--repeat`` (default 3), wall and CPU seconds of:
   minor grids on every log axis, every point), from the same results.
 
 CPU time is reported beside wall time because the machine is shared: wall time
-under load says little, CPU time is what the code costs.
+under load says little, CPU time is what the code costs.  The load average is printed
+before and after.  ``PYTHONDONTWRITEBYTECODE`` is dropped for the fresh processes (a
+user's installed motovert has its bytecode compiled; without it every run compiles
+~100 modules again, ~0.5 s).
 
 Run from the repository root: ``python benchmarks/report.py [--repeat N]``.
 """
@@ -64,6 +68,7 @@ def cli_run(out, jobs=None):
     measured inside it (``getrusage`` of itself and of the children it drew figures in).
     """
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     if jobs is not None:
         env["MOTOVERT_FIGURE_JOBS"] = str(jobs)
     w = time.perf_counter()
@@ -153,7 +158,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     n = max(args.repeat, 1)
 
+    load_before = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
+        cli_run(str(Path(tmp) / "warm"))  # compiles the bytecode once, as an install does
         cli = best_cli(tmp, n)
     from motovert.report import build_report
 
@@ -174,19 +181,20 @@ def main(argv=None):
 
     par, ser = cli["parallel"], cli["serial"]
     print(f"motovert report, motorcycle (sport), best of {n}; wall / CPU [s]")
-    print(f"  motovert report, fresh process, figures in children  {par[0]:6.2f} / "
+    print(f"  motovert report, fresh process, worker + figure children  {par[0]:6.2f} / "
           f"{par[1]:5.2f} own + {par[2]:5.2f} children   goal <= 4 s wall")
-    print(f"  baseline: the same, every figure in the process      {ser[0]:6.2f} / "
-          f"{ser[1]:5.2f} own   ratio wall {par[0] / ser[0]:.2f}, critical-path CPU "
-          f"{par[1] / ser[1]:.2f}")
+    print(f"  baseline: the same, all in the process                    {ser[0]:6.2f} / "
+          f"{ser[1]:5.2f} own   ratio wall {par[0] / ser[0]:.2f}, total CPU "
+          f"{(par[1] + par[2]) / ser[1]:.2f}, floor on 2 idle cores "
+          f"{(par[1] + par[2]) / 2:.1f} s")
     print(f"  build_report (warm process)           {report[0]:7.2f} / {report[1]:6.2f}")
     print(f"  baseline: the analyses alone          {compute[0]:7.2f} / {compute[1]:6.2f}   "
           f"report / analyses = {report[1] / compute[1]:.2f}x CPU")
     print(f"  figures, new way                      {new[0]:7.2f} / {new[1]:6.2f}")
     print(f"  baseline: figures, old way            {old[0]:7.2f} / {old[1]:6.2f}   "
           f"new / old = {new[1] / old[1]:.2f}x CPU")
-    print(f"  load average now: {', '.join(f'{x:.1f}' for x in os.getloadavg())} "
-          f"on {os.cpu_count()} CPUs")
+    print(f"  load average before: {', '.join(f'{x:.1f}' for x in load_before)}, now: "
+          f"{', '.join(f'{x:.1f}' for x in os.getloadavg())} on {os.cpu_count()} CPUs")
 
 
 if __name__ == "__main__":
