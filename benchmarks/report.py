@@ -72,7 +72,7 @@ def cli_run(out, jobs=None):
     if jobs is not None:
         env["MOTOVERT_FIGURE_JOBS"] = str(jobs)
     w = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", _FRESH, out], check=True, env=env,
+    done = subprocess.run([sys.executable, "-c", _FRESH, out], check=True, env=env, cwd=ROOT,
                           capture_output=True, text=True)
     wall = time.perf_counter() - w
     _, own, children = map(float, done.stdout.split())
