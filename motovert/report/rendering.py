@@ -110,6 +110,7 @@ class FigureJobs:
         self.pending = {}
         self.done = {}  # placeholder -> PNG (base64) of the figures drawn
         self.workers = []  # pids of section workers still to collect
+        self._parent = os.getpid()
         self._folder = None
         self._count = 0
 
@@ -167,10 +168,16 @@ class FigureJobs:
         if not sections or not self._may_fork():
             return None
         _, path = self._slot("pickle")
+        # Everything allocated so far is the worker's too: frozen, the worker's garbage
+        # collections skip it instead of touching (and so copying) every page of it.
+        gc.freeze()
         try:
             pid = os.fork()
         except OSError:
             return None
+        finally:
+            if os.getpid() == self._parent:
+                gc.unfreeze()
         if pid == 0:  # the worker: compute, write, leave without the parent's exit code
             code = 1
             try:
