@@ -44,13 +44,6 @@ from motovert.simulate._common import (
     simulation_memory,
     time_grid,
 )
-from motovert.simulate.linear import simulate_linear
-from motovert.simulate.nonlinear import (
-    METHODS,
-    NonlinearSystem,
-    nonlinear_system,
-    simulate_nonlinear,
-)
 from motovert.simulate.result import SimulationResult, lift_off_intervals
 from motovert.simulate.roads import (
     ROAD_KINDS,
@@ -84,6 +77,30 @@ __all__ = [
 ]
 
 
+#: The integrators, imported on first use: the linear one loads python-control and
+#: scipy.signal (~2 s), which the checks and the road tools above do not need (the
+#: report's main process refuses a bad bump run with them before any analysis).
+_LAZY = {"simulate_linear": "motovert.simulate.linear",
+         "simulate_nonlinear": "motovert.simulate.nonlinear",
+         "nonlinear_system": "motovert.simulate.nonlinear",
+         "NonlinearSystem": "motovert.simulate.nonlinear",
+         "METHODS": "motovert.simulate.nonlinear"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
 def simulate(model, params=None, *, road, speed, duration, dt=1e-3, nonlinear=False,
              x0=None, forces=None, absolute=False, **options):
     """Simulate a model over a road: :func:`simulate_linear`, or with ``nonlinear=True``
@@ -114,5 +131,9 @@ def simulate(model, params=None, *, road, speed, duration, dt=1e-3, nonlinear=Fa
     common = dict(road=road, speed=speed, duration=duration, dt=dt, x0=x0, forces=forces,
                   absolute=absolute)
     if nonlinear:
+        from motovert.simulate.nonlinear import simulate_nonlinear
+
         return simulate_nonlinear(model, params, **common, **options)
+    from motovert.simulate.linear import simulate_linear
+
     return simulate_linear(model, params, **common, **options)
