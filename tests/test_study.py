@@ -235,3 +235,17 @@ def test_a_model_object_that_cannot_travel_is_refused_before_dask_is_used():
         run_study(model, vary={"m_s": "normal:230:10"}, samples=4, client=object())
     # locally the object itself is used
     assert run_study(model, vary={"m_s": "normal:230:10"}, samples=4, seed=1).failed == 0
+
+
+def test_summaries_over_several_blocks_equal_numpy():
+    # the centred sums run block by block (bounded temporaries at 10^7 samples): over three
+    # blocks and a NaN they equal numpy's one-shot std and corrcoef to round-off (1e-12)
+    from motovert.study.result import _BLOCK, _pearson, _summary
+
+    rng = np.random.default_rng(1)
+    x = rng.normal(3.0, 2.0, 3 * _BLOCK + 17)
+    y = 0.3 * x + rng.normal(0.0, 1.0, x.size)
+    y[5] = np.nan
+    ok = np.isfinite(y)
+    assert _summary(y)["std"] == pytest.approx(np.std(y[ok], ddof=1), rel=1e-12)
+    assert _pearson(x, y, ok) == pytest.approx(np.corrcoef(x[ok], y[ok])[0, 1], rel=1e-12)

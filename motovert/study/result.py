@@ -74,7 +74,7 @@ class StudyResult:
         for name in sorted(self.metrics):
             y = self.metrics[name]
             ok = np.isfinite(y)
-            out[name] = {k: _pearson(x[ok], y[ok]) for k, x in self.inputs.items()}
+            out[name] = {k: _pearson(x, y, ok) for k, x in self.inputs.items()}
         return out
 
     def to_dict(self):
@@ -117,19 +117,42 @@ def _finite(table):
             for name, row in table.items()}
 
 
+#: Samples per block of the centred sums: the summaries of a 10^7-sample study then hold a
+#: few MB of temporaries besides one copy for the percentiles, not several 80 MB arrays.
+_BLOCK = 1 << 18
+
+
+def _finite_values(values):
+    """``values`` without its NaN entries (itself, not a copy, when all are finite)."""
+    ok = np.isfinite(values)
+    return values if ok.all() else values[ok]
+
+
+def _centred_dot(x, mx, y, my):
+    """``sum((x - mx) (y - my))`` block by block (two-pass: means first, so no cancellation)."""
+    total = 0.0
+    for a in range(0, x.size, _BLOCK):
+        total += float(np.dot(x[a:a + _BLOCK] - mx, y[a:a + _BLOCK] - my))
+    return total
+
+
 def _summary(values):
-    v = values[np.isfinite(values)]
+    v = _finite_values(values)
     if v.size == 0:
         return dict.fromkeys(SUMMARY_KEYS, float("nan"))
     p05, p50, p95 = np.percentile(v, [5, 50, 95])
-    return {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else 0.0,
-            "p05": float(p05), "p50": float(p50), "p95": float(p95),
-            "min": float(v.min()), "max": float(v.max())}
+    mean = float(v.mean())
+    std = float(np.sqrt(_centred_dot(v, mean, v, mean) / (v.size - 1))) if v.size > 1 else 0.0
+    return {"mean": mean, "std": std, "p05": float(p05), "p50": float(p50),
+            "p95": float(p95), "min": float(v.min()), "max": float(v.max())}
 
 
-def _pearson(x, y):
+def _pearson(x, y, ok):
+    """Pearson r of ``x`` and ``y`` over the mask ``ok`` (views, no copies, when all is ok)."""
+    if not ok.all():
+        x, y = x[ok], y[ok]
     if x.size < 2:
         return float("nan")
-    dx, dy = x - x.mean(), y - y.mean()
-    den = np.sqrt(np.dot(dx, dx) * np.dot(dy, dy))
-    return float(np.dot(dx, dy) / den) if den > 0 else float("nan")
+    mx, my = float(x.mean()), float(y.mean())
+    den = np.sqrt(_centred_dot(x, mx, x, mx) * _centred_dot(y, my, y, my))
+    return float(_centred_dot(x, mx, y, my) / den) if den > 0 else float("nan")
