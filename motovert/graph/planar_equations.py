@@ -44,6 +44,22 @@ def _jacobian_maps(structure):
     return T, hessians
 
 
+def _acceleration(grad, upper, T, phi_hessians, qd, qdd):
+    """``m'' = dm/dq q'' + q'^T d2m/dq2 q'`` of a measure m of the joint variables, from its
+    gradient ``grad`` in q and the upper triangle ``upper`` of its Hessian in the joint
+    variables: ``d2m/dq2 = T^T (d2m/dp2 - sum_k m_q_k d2phi_k/dp2) T`` (the implicit-function
+    rule, nothing differentiated through the closed forms)."""
+    from motovert.graph.planar_formulation import _full
+
+    H = sp.Matrix(_full(upper)) if grad else sp.zeros(0, 0)
+    for j, h in phi_hessians:
+        if grad[j] != 0:
+            H -= grad[j] * h
+    H = T.T * H * T
+    qdv = sp.Matrix(qd)
+    return sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)]) + (qdv.T * H * qdv)[0, 0]
+
+
 def planar_outputs(structure, signals):
     """Every edge's across and through variable, every node's height, position and angle,
     in plain symbols of the coordinates, inputs and their rates.
@@ -52,7 +68,7 @@ def planar_outputs(structure, signals):
     function rule (see :mod:`motovert.graph.planar_kinematics`); the closed forms
     ``p = psi(q)`` are put in last, so nothing is differentiated through them.
     """
-    from motovert.graph.planar_formulation import _full, _hessian
+    from motovert.graph.planar_formulation import _hessian
 
     kin, sub = structure.kin, structure.to_q
     p, n = structure.p, structure.n
@@ -69,14 +85,7 @@ def planar_outputs(structure, signals):
         mi, c, k, f0 = (sp.sympify(v) for v in m.constants)
         g = f0 - k * (value - m.ref) - c * rate
         if mi != 0:
-            H = sp.Matrix(_full(_hessian(value, p)[1]))
-            for j, h in phi_hessians:
-                if grad[j] != 0:
-                    H -= grad[j] * h
-            H = T.T * H * T
-            qdv = sp.Matrix(qd)
-            g -= mi * (sp.Add(*[gi * a for gi, a in zip(grad, qdd, strict=True)])
-                       + (qdv.T * H * qdv)[0, 0])
+            g -= mi * _acceleration(grad, _hessian(value, p)[1], T, phi_hessians, qd, qdd)
         if m.force is not None:
             g += force[m.force]
         rows.append((m, value, grad, grad_r, g))
@@ -140,11 +149,10 @@ def node_accelerations(structure, signals, node):
     the joints alone (a body's centre), not with a road input.
     """
     from motovert.errors import GraphError
-    from motovert.graph.planar_formulation import _full, _hessian
+    from motovert.graph.planar_formulation import _hessian
 
     kin, p = structure.kin, structure.p
     T, phi_hessians = _jacobian_maps(structure)
-    qd, qdd = sp.Matrix(signals.qd), signals.qdd
     out = []
     for expr in (kin.position[node][1], kin.angle[node]):
         expr = sp.sympify(expr)
@@ -153,11 +161,6 @@ def node_accelerations(structure, signals, node):
                              "needs the road's, which is not a signal")
         grad_p, upper = _hessian(expr, p)
         grad = list(T.T * sp.Matrix(grad_p)) if structure.n else []
-        H = sp.Matrix(_full(upper)) if structure.n else sp.zeros(0, 0)
-        for j, h in phi_hessians:
-            if grad[j] != 0:
-                H -= grad[j] * h
-        H = T.T * H * T
-        acc = sp.Add(*[g * a for g, a in zip(grad, qdd, strict=True)]) + (qd.T * H * qd)[0, 0]
+        acc = _acceleration(grad, upper, T, phi_hessians, signals.qd, signals.qdd)
         out.append(acc.xreplace(structure.to_q).xreplace(structure.back))
     return tuple(out)
