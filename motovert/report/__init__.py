@@ -108,11 +108,7 @@ def write_report(out_dir="report", model="motorcycle", params=None, *, force=Fal
     Returns the path of ``report.html``.
     """
     check_target(Path(out_dir), force)  # refuse before spending time computing
-    from motovert.models import as_model
-
-    model = as_model(model)
-    # validate the settings first
-    Context(model=model, params=model.params(params), **settings).check_bump_grid()
+    # build_report checks the settings (and the bump run) before its first section
     html, data = build_report(model, params, progress=progress, **settings)
     paths = write_outputs(out_dir, {"report.html": html, "report.json": dumps(data)},
                           force=force)
