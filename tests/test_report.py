@@ -79,6 +79,16 @@ def test_quarter_car_report_builds():
     html, data = build_report("quarter_car", "mathworks")
     assert "quarter_car" in html and data["params"] == "mathworks"
     assert problems(html) == []
+    # the bump line names the travel once: "...: travel -24.7 to 5.4 mm (nonlinear)..."
+    bump = next(s["html"] for s in data["summary"] if s["section"] == "bump")
+    run = data["sections"]["bump"]["nonlinear"]
+    low, high = run["min"]["travel"] * 1e3, run["max"]["travel"] * 1e3
+    assert f"m/s: travel {low:.3g} to {high:.3g} mm (nonlinear)" in bump
+
+
+def test_the_bike_report_bump_line_names_each_travel(bike_report):
+    bump = next(s["html"] for s in bike_report[1]["summary"] if s["section"] == "bump")
+    assert ": travel front " in bump and ", rear " in bump and "travel_" not in bump
 
 
 def test_write_report_writes_html_and_json(tmp_path):

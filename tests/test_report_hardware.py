@@ -99,6 +99,11 @@ def test_cli_report_linearise_equivalent_shows_the_coefficients(tmp_path, capsys
     assert f"mean compression (packing) rear {r['mean_compression'] * 1e3:.3g} mm" in html
     summary = {s["section"]: s["html"] for s in data["summary"]}
     assert summary["hardware"].startswith("equivalent (Gaussian")
+    # the parameters section's note names the values used, not only the tangents
+    used = ", ".join(f"{k} = {v:.6g}" for k, v in eq.coefficients.items())
+    assert f"then by their Gaussian equivalents on the road (iteration {eq.iterations}): " \
+        f"{used}" in eq.params.notes
+    assert used in html
 
 
 def test_report_tangent_is_the_default_and_says_so(tmp_path, few_sections):

@@ -166,8 +166,9 @@ def bump(ctx):
                       table_id="lift-off")
     travel = [n for n in ("travel_front", "travel_rear", "travel") if n in nonlin.outputs]
     if travel:
-        used = ", ".join(f"{n} {nonlin.min(n) * 1e3:.3g} to {nonlin.max(n) * 1e3:.3g} mm"
-                         for n in travel)
+        # "travel front -24.7 to 5.4 mm, rear ..." (a one-suspension model: "travel -24.7 ...")
+        used = ", ".join(f"{n.removeprefix('travel').lstrip('_')} {nonlin.min(n) * 1e3:.3g} to "
+                         f"{nonlin.max(n) * 1e3:.3g} mm".lstrip() for n in travel)
         ctx.summarise("bump", "Bump", f"{ctx.bump_height * 1e3:g} mm bump at {ctx.speed:g} "
                       f"m/s: travel {used} (nonlinear); lift-off {_intervals(lift)}",
                       warn=bool(lift))

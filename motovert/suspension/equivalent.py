@@ -403,8 +403,10 @@ def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, 
         history.append({**new, "mean_compression": {c: m["mean_compression"]
                                                     for c, m in means.items()},
                         "change": change})
+        notes = (f"{pset.notes}; then by their Gaussian equivalents on the road (iteration "
+                 f"{iteration}): " + ", ".join(f"{k} = {v:.6g}" for k, v in new.items()))
         current = ParameterSet(pset.schema, {**pset.to_dict(), **new},
-                               name=f"{pset.name} (equivalent)", notes=pset.notes,
+                               name=f"{pset.name} (equivalent)", notes=notes,
                                hardware=pset.hardware, linearisation="equivalent")
         if change <= tol:
             rms, ride = _rms(model, current, edges, road, ride_options)
