@@ -245,8 +245,15 @@ class PlanarStructure(ParameterSymbols):
             T[..., k, :] = np.moveaxis(flat[base:base + n], 0, -1)
             phi_hess.append(np.moveaxis(flat[base + n:base + n + n * n], 0, -1)
                             .reshape(shape + (n, n)))
-        T = np.linalg.inv(T)
-        out = {"M": np.zeros(shape + (n, n)), "C": np.zeros(shape + (n, n)),
+        T = np.linalg.inv(T)  # dp/dq
+        # Each measure's terms are summed in the joint coordinates p and mapped to q once
+        # per matrix (X_q = T^T X_p T), not once per measure: with a = T^T g, a a^T =
+        # T^T g g^T T, and the curvature correction sum_k a_k Phi_k is sum_j g_j Psi_j with
+        # Psi_j = sum_k T_jk Phi_k.  (Batched products of 4x4 matrices cost ~1 us per set
+        # each: per measure they were most of the time of a batch.)
+        psi = ((T @ np.stack(phi_hess, -3).reshape(shape + (n, n * n))).reshape(shape + (n,) * 3)
+               if n else None)
+        acc = {"M": np.zeros(shape + (n, n)), "C": np.zeros(shape + (n, n)),
                "K": np.zeros(shape + (n, n)), "E_road": np.zeros(shape + (n, nr)),
                "E_road_vel": np.zeros(shape + (n, nr)), "E_force": np.zeros(shape + (n, nf)),
                "R": np.zeros(shape + (n,))}
@@ -254,27 +261,29 @@ class PlanarStructure(ParameterSymbols):
         for i, meas in enumerate(self.measures):
             block = flat[i * width:(i + 1) * width]
             value = block[0]
-            grad = np.moveaxis(block[1:1 + n], 0, -1)
+            g = np.moveaxis(block[1:1 + n], 0, -1)
             hess = np.moveaxis(block[1 + n:1 + n + n * n], 0, -1).reshape(shape + (n, n))
             s = np.moveaxis(block[1 + n + n * n:1 + n + n * n + nr], 0, -1)
             cross = np.moveaxis(block[1 + n + n * n + nr:], 0, -1).reshape(shape + (n, nr))
-            a = np.einsum("...ji,...j->...i", T, grad)
-            H = hess - np.einsum("...k,...kij->...ij", a, np.stack(phi_hess, -3)) if n else hess
-            H = np.einsum("...ki,...kl,...lj->...ij", T, H, T)
             mi, c, k, f0 = consts[i]
             f = f0 - k * (value - refs[i])
             forces.append(f)
-            outer = a[..., :, None] * a[..., None, :]
-            out["M"] += mi[..., None, None] * outer if np.ndim(mi) else mi * outer
-            out["C"] += _times(c, outer)
-            out["K"] += _times(k, outer) - _times(f, H)
+            outer = g[..., :, None] * g[..., None, :]
+            curvature = hess - (g[..., :, None, None] * psi).sum(axis=-3) if n else hess
+            acc["M"] += _times(mi, outer)
+            acc["C"] += _times(c, outer)
+            acc["K"] += _times(k, outer) - _times(f, curvature)
             if nr:
-                cross = np.einsum("...ji,...jr->...ir", T, cross)
-                out["E_road"] += -_times(k, a[..., :, None] * s[..., None, :]) + _times(f, cross)
-                out["E_road_vel"] += -_times(c, a[..., :, None] * s[..., None, :])
+                gs = g[..., :, None] * s[..., None, :]
+                acc["E_road"] += _times(f, cross) - _times(k, gs)
+                acc["E_road_vel"] -= _times(c, gs)
             if meas.force is not None:
-                out["E_force"][..., :, meas.force] += a
-            out["R"] -= _times1(f, a)
+                acc["E_force"][..., :, meas.force] += g
+            acc["R"] -= _times1(f, g)
+        Tt = np.swapaxes(T, -1, -2)
+        out = {name: Tt @ acc[name] @ T for name in ("M", "C", "K")}
+        out.update({name: Tt @ acc[name] for name in ("E_road", "E_road_vel", "E_force")})
+        out["R"] = (Tt @ acc["R"][..., None])[..., 0]
         out["chord_forces"] = self._chord_forces(forces)
         out["branch_forces"] = self._branch_forces(forces, flat, width, shape)
         return out
