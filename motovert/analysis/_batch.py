@@ -106,6 +106,17 @@ def _entries_bounded(numeric):
     return ok
 
 
+def _mark_whole_set_failures(model, base, chunk, code):
+    """Code 1 for the valid rows the schema's whole-set check refuses (a geometry that
+    makes no vehicle), as the one-set analyses refuse that set."""
+    rows = np.flatnonzero(code == 0)
+    if model.schema.check is None or not rows.size:
+        return
+    fixed = {k: v for k, v in base.items() if k not in chunk}
+    for failed, _ in model.schema.failures(fixed, {k: a[rows] for k, a in chunk.items()}):
+        code[rows[failed]] = 1
+
+
 def _evaluate(model, values):
     with np.errstate(over="ignore", invalid="ignore"):  # overflow is caught per row below
         return model.linear.evaluate(values)
@@ -122,6 +133,7 @@ def evaluate_chunk(model, samples, start, stop):
     chunk = {k: a[start:stop] for k, a in samples.arrays.items()}
     for key, arr in chunk.items():
         code[~_in_range(model, key, arr)] = 1
+    _mark_whole_set_failures(model, samples.base, chunk, code)
     values = dict(samples.base)
     values.update({k: np.where(code == 0, a, samples.base[k]) for k, a in chunk.items()})
     try:

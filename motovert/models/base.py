@@ -340,17 +340,14 @@ class VehicleModel:
             shape = np.broadcast_shapes(*(np.shape(values[k]) for k in keys))
         except ValueError:  # evaluate names the shapes that do not broadcast
             return
-        columns = np.stack([np.broadcast_to(values[k], shape).ravel() for k in keys], axis=-1)
-        rows, first = np.unique(columns, axis=0, return_index=True)  # each distinct set once
-        fixed = {k: values[k] for k in self.schema}
-        for i in np.argsort(first):
-            one = {**fixed, **{k: float(v) for k, v in zip(keys, rows[i], strict=True)}}
-            try:
-                self.schema.check(one)
-            except ParameterError as error:
-                index = tuple(int(j) for j in np.unravel_index(first[i], shape))
-                where = f" (set {index} of the parameter arrays)" if shape else ""
-                raise ParameterError(f"{error}{where}") from None
+        varied = {k: np.broadcast_to(values[k], shape).ravel() for k in keys}
+        fixed = {k: values[k] for k in self.schema if k not in varied}
+        failed = self.schema.failures(fixed, varied)
+        if failed:
+            rows, error = failed[0]
+            index = tuple(int(j) for j in np.unravel_index(rows[0], shape))
+            where = f" (set {index} of the parameter arrays)" if shape else ""
+            raise ParameterError(f"{error}{where}") from None
 
     @cached_property
     def default_values(self):

@@ -13,6 +13,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from motovert._files import PARAMETER_FILE_MAX_BYTES, read_text_file, write_text_file
 from motovert._validate import check_nonnegative, check_positive, check_real
 from motovert.errors import ParameterError, UnknownParameterError
@@ -82,6 +84,108 @@ class Schema(Mapping):
 
     def __len__(self):
         return len(self._specs)
+
+    def failures(self, fixed, varied):
+        """The whole-set :attr:`check` of many sets at once, each distinct path run once.
+
+        Parameters
+        ----------
+        fixed : mapping of str -> float
+            The values every set shares.
+        varied : mapping of str -> ndarray (n,)
+            The values that differ from set to set.
+
+        Returns
+        -------
+        list of (ndarray of int, ParameterError)
+            The rows that fail, grouped by the error the check raises for them, each group
+            in ascending order (empty if every set passes or there is no check).
+
+        Notes
+        -----
+        The check is a function of the values it reads: the sets that agree with one set
+        on the varied keys its check read go the same way through it, to the same result.
+        So the check runs once per distinct combination of the keys it actually reads (once
+        in all when it reads no varied key, e.g. a geometry check of a batch of
+        stiffnesses), not once per set.
+        """
+        if self.check is None or not varied:
+            return []
+        keys = list(varied)
+        columns = np.stack([np.asarray(varied[k], float) for k in keys], axis=-1)
+        failed = []
+        pending = [(np.arange(columns.shape[0]), frozenset())]  # rows, the keys they share
+        while pending:
+            rows, shared = pending.pop()
+            error, read = self._check_one(fixed, keys, columns[rows[0]])
+            if read <= shared:  # every row of the group goes the way of its first
+                same, others = np.arange(rows.size), []
+            else:  # split the group by the values of what the check read
+                groups = _groups(columns[rows][:, sorted(read)])
+                same = next(g for g in groups if g[0] == 0)
+                others = [(rows[g], shared | read) for g in groups if g[0] != 0]
+            if error is not None:
+                failed.append((rows[same], error))
+            pending += others
+        return sorted(failed, key=lambda group: group[0][0])
+
+    def _check_one(self, fixed, keys, row):
+        """``(error or None, indices of the varied keys the check read)`` of one set."""
+        one = _ReadRecorder({**fixed, **dict(zip(keys, map(float, row), strict=True))})
+        try:
+            self.check(one)
+            error = None
+        except ParameterError as exc:
+            error = exc
+        return error, frozenset(j for j, k in enumerate(keys) if one.was_read(k))
+
+
+class _ReadRecorder(dict):
+    """A set of values that records which keys a check reads (all of them, if it iterates)."""
+
+    def __init__(self, values):
+        super().__init__(values)
+        self._read = set()
+        self._all = False
+
+    def __getitem__(self, key):
+        self._read.add(key)
+        return super().__getitem__(key)
+
+    def get(self, key, default=None):
+        self._read.add(key)
+        return super().get(key, default)
+
+    def __contains__(self, key):
+        self._read.add(key)
+        return super().__contains__(key)
+
+    def __iter__(self):
+        self._all = True
+        return super().__iter__()
+
+    def keys(self):
+        self._all = True
+        return super().keys()
+
+    def values(self):
+        self._all = True
+        return super().values()
+
+    def items(self):
+        self._all = True
+        return super().items()
+
+    def was_read(self, key):
+        return self._all or key in self._read
+
+
+def _groups(columns):
+    """Row indices (ascending) of each distinct row of ``columns`` (m, k), NaN equal to NaN."""
+    _, inverse = np.unique(columns, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    order = np.argsort(inverse, kind="stable")
+    return np.split(order, np.flatnonzero(np.diff(inverse[order])) + 1)
 
 
 class ParameterSet(Mapping):
