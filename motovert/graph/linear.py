@@ -425,7 +425,10 @@ class LinearModel:
         return self._solve_static(self._numeric["constants"](*pvals), tol, max_iter)[0]
 
     def _solve_static(self, constants, tol, max_iter):
-        """Newton's method on the assembled static residual; returns (q_eq, matrices)."""
+        """Newton's method on the assembled static residual; returns (q_eq, matrices).
+
+        The matrices are those of the last iterate, within ``tol`` (relative) of q_eq.
+        """
         n = len(self._q)
         structure = self.eom.structure
         q = np.zeros(constants.shape[:-1] + (n,))
@@ -440,10 +443,13 @@ class LinearModel:
                 raise ConvergenceError(
                     "no static equilibrium: the stiffness matrix is singular, so some load is "
                     "carried by no spring (a zero stiffness, or a mass on dampers only)") from None
+            if np.all(np.abs(step) <= tol * (1 + np.abs(q))):
+                # converged: the matrices at q are those at q - step to ~tol relative, so
+                # they are not evaluated again (the graph's own geometry is usually the
+                # equilibrium already, and this halves the work of a batch)
+                return q - step, parts
             q = q - step
             parts = structure.numeric(constants, q, zero)
-            if np.all(np.abs(step) <= tol * (1 + np.abs(q))):
-                return q, parts
         raise ConvergenceError("the static equilibrium did not converge in "
                                f"{max_iter} Newton steps; is the graph statically stable?")
 

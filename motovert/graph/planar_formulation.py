@@ -34,7 +34,7 @@ from motovert.graph.formulation import (
     _signals,
     _timed_symbols,
 )
-from motovert.graph.linear import LinearModel, lambdify_array
+from motovert.graph.linear import LinearModel
 from motovert.graph.planar_elements import LineForce, PlanarForceDriver, PlanarMotionDriver
 from motovert.graph.planar_kinematics import joint_coordinates, planar_kinematics
 
@@ -234,8 +234,8 @@ class PlanarStructure(ParameterSymbols):
         refs = cols[4 * nm + len(self.geometry):]
         derivs, inverse = self._functions
         qs = list(np.moveaxis(np.broadcast_to(q, shape + (n,)), -1, 0))
-        p = np.moveaxis(inverse(*qs, *geo), -1, 0) if n else []
-        flat = np.moveaxis(derivs(*p, *([0.0] * nr), *geo), -1, 0)
+        p = list(inverse(*qs, *geo)) if n else []
+        flat = derivs(*p, *([0.0] * nr), *geo)
         width = 1 + n + n * n + nr + n * nr
         phi_at = 4 * 0 + nm * width
         T = np.empty(shape + (n, n))
@@ -334,9 +334,22 @@ def inverse(matrix, order):
 
 
 def _flat(args, exprs):
-    """``f(*values) -> ndarray (..., len(exprs))``, lambdified once (with cse)."""
-    matrix = lambdify_array(args, exprs)
-    return lambda *values: matrix(*values)[..., 0]
+    """``f(*values) -> ndarray (len(exprs), ...)``, lambdified once (with cse).
+
+    Entries first: each is one contiguous block of the batch, as :meth:`numeric` reads
+    them (stacked on the last axis, a batch's ~700 entries were a strided copy of the
+    whole array, and then moved back).
+    """
+    raw = sp.lambdify(args, list(exprs), modules="numpy", cse=True)
+
+    def evaluate(*values):
+        shape = np.broadcast_shapes(*(np.shape(v) for v in values))
+        out = np.empty((len(exprs),) + shape)
+        for i, entry in enumerate(raw(*values)):
+            out[i] = entry  # a constant entry is broadcast over the batch
+        return out
+
+    return evaluate
 
 
 def _times(c, X):
