@@ -38,6 +38,7 @@ from motovert.analysis._batch import (
     evaluate_chunk,
     mark_rate_spread,
 )
+from motovert.analysis.modal_roots import damped_roots
 
 __all__ = ["ModalBatch", "modal_batch"]
 
@@ -246,23 +247,21 @@ def _chunk_modes(M, C, K, coords, code):
     with np.errstate(all="ignore"):  # invalid rows carry the base matrices; NaN is per row
         try:
             w2, phi = _undamped(M, K)
-            lam = state_eigenvalues(M, C, K)
+            pt = np.swapaxes(phi, -1, -2)
+            Cm, Km = pt @ C @ phi, pt @ K @ phi
+            first, second, real_pair, fast, rates = _pairs(M, C, K, w2, Cm, Km)
         except np.linalg.LinAlgError:  # one singular set spoils the stack: all one by one
             return _rows_one_by_one(M, C, K, coords, code, values, names, np.arange(m))
-    code = mark_rate_spread(code, np.abs(lam))
+    code = mark_rate_spread(code, rates)
     shares = _shares(M, phi)
     good = np.all(np.isfinite(shares), axis=(-2, -1))
     code[(code == 0) & ~good] = 3
-    first, second, real_pair, fast = _groups(lam, n)
     fast &= (code == 0) & (n <= _MAX_PERMUTED)
     if fast.any():
         idx = np.flatnonzero(fast)
         sel = slice(None) if idx.size == m else idx  # no copies when every row is fast
-        p = phi[sel]
-        pt = np.swapaxes(p, -1, -2)
-        Cm, Km = pt @ C[sel] @ p, pt @ K[sel] @ p
         first, second = first[sel], second[sel]
-        order, sure = _assign(first, second, real_pair[sel], Cm, Km)
+        order, sure = _assign(first, second, real_pair[sel], Cm[sel], Km[sel])
         rows = np.arange(idx.size)[:, None]
         a, b = np.empty_like(first), np.empty_like(first)
         a[rows, order], b[rows, order] = first, second
@@ -272,6 +271,29 @@ def _chunk_modes(M, C, K, coords, code):
     names[named] = _name_rows(coords, shares[named])
     slow = np.flatnonzero((code == 0) & ~fast)
     return _rows_one_by_one(M, C, K, coords, code, values, names, slow)
+
+
+def _pairs(M, C, K, w2, Cm, Km):
+    """Each row's root pairs, as :func:`_groups`, and its rates |lambda| (m, 2n).
+
+    The certified Newton roots of :func:`~motovert.analysis.modal_roots.damped_roots`
+    (n complex pairs, proven complete) where it succeeds; ``numpy.linalg.eigvals`` of the
+    state matrix for the other rows (an overdamped mode, nearly repeated roots, no
+    convergence) and for models beyond :data:`_MAX_PERMUTED` modes.
+    """
+    m, n = w2.shape
+    first = np.zeros((m, n), complex)
+    certified = np.zeros(m, bool)
+    if n <= _MAX_PERMUTED:
+        first, certified = damped_roots(w2, Cm, Km)
+    second, real_pair, fast = np.conj(first), np.zeros((m, n), bool), certified.copy()
+    rates = np.abs(np.concatenate([first, first], axis=-1))
+    rest = np.flatnonzero(~certified)
+    if rest.size:
+        lam = state_eigenvalues(M[rest], C[rest], K[rest])
+        first[rest], second[rest], real_pair[rest], fast[rest] = _groups(lam, n)
+        rates[rest] = np.abs(lam)
+    return first, second, real_pair, fast, rates
 
 
 def _groups(lam, n):
