@@ -285,7 +285,7 @@ def _pairs(M, C, K, w2, Cm, Km):
     first = np.zeros((m, n), complex)
     certified = np.zeros(m, bool)
     if n <= _MAX_PERMUTED:
-        first, certified = damped_roots(w2, Cm, Km)
+        first, certified = damped_roots(Cm, Km)
     second, real_pair, fast = np.conj(first), np.zeros((m, n), bool), certified.copy()
     rates = np.abs(np.concatenate([first, first], axis=-1))
     rest = np.flatnonzero(~certified)

@@ -1,136 +1,180 @@
-"""The damped roots of many sets without a state-matrix eigensolver: certified Newton.
+"""The damped roots of many sets without a state-matrix eigensolver: certified Aberth-Newton.
 
 In the undamped modal coordinates of a set (``phi^T M phi = I``) the damped eigenvalues are
-the 2n roots of the monic polynomial ``f(lambda) = det Q(lambda)``,
+the 2n roots of the monic polynomial ``p(lambda) = det Q(lambda)``,
 ``Q = lambda^2 I + lambda Cm + Km`` (``Cm = phi^T C phi``, ``Km = phi^T K phi``): the
-eigenvalues of the first-order state matrix.  For each mode j Newton's method on f starts
-from the mode's own decoupled root ``-c_jj / 2 + i sqrt(k_jj - c_jj^2 / 4)``; f and f' come
-from a Laplace expansion of Q carried with its derivative (products of whole arrays over a
-block of sets, no LAPACK call per root).
+eigenvalues of the first-order state matrix.  Its real coefficients come once per set from
+a Laplace expansion of Q with polynomial entries (products of whole arrays over a block of
+sets); each mode's root is then found by Aberth-Ehrlich steps (Newton's method on p divided
+by the other iterates' factors, so two modes never settle on one root) from the mode's own
+decoupled root, evaluated by Horner's rule: no LAPACK call per set.
 
 A row is *certified* only when its roots are proven complete and accurate; every other row
 goes back to ``numpy.linalg.eigvals`` (the caller's fallback):
 
-* A monic polynomial of degree N = 2n has a root within ``N |f(z) / f'(z)|`` of any z
-  (``f'/f = sum_k 1 / (z - r_k)``).  With the rounding of the expansion bounded by the same
-  expansion of ``|Q|`` (:data:`_ROUNDING`), each found root z_j, and its conjugate, has a
-  true root within a proven radius R_j.
+* A monic polynomial of degree N = 2n has a root within ``N |p(z) / p'(z)|`` of any z
+  (``p'/p = sum_k 1 / (z - r_k)``).  With the rounding of the coefficients and of Horner's
+  rule bounded (:func:`_certify`), each found root z_j, and its conjugate, has a true root
+  within a proven radius R_j.
 * The 2n disks are pairwise disjoint, so they hold 2n distinct roots: all of them, every
   one simple, n complex-conjugate pairs and no real root.
-* ``R_j <= `` :data:`_ACCURACY` ``|z_j|`` and ``Im z_j - R_j > `` :data:`_REAL` times the
-  largest |root|: the roots are as accurate as the eigensolver's, and ``modal_analysis``
-  (which calls a root real when ``|Im| <= 1e-9`` times the largest) sees n complex pairs.
+* ``R_j <= `` :data:`_ACCURACY` ``|z_j|`` and ``|Im z_j| - R_j > `` :data:`_REAL` times
+  the largest |root|: ``modal_analysis`` (which calls a root real when ``|Im| <= 1e-9``
+  times the largest) sees the same n complex pairs.
 """
 
 import numpy as np
 
-__all__ = ["damped_roots"]
+__all__ = ["damped_roots", "characteristic_polynomial"]
 
-#: Sets per block: the few dozen (block, n) intermediates of the expansion stay in the cache.
+#: Sets per block: the (block, n) intermediates of the iteration stay in the cache, and the
+#: blocks are large enough that numpy's per-call overhead is small.
 _BLOCK = 1024
 #: A row takes one more step once its Newton quotients are below this times |z| (the
 #: convergence is cubic: that step reaches round-off); a row not there within _MAX_ITER
 #: steps is not certified.
 _CLOSE = 1e-5
 _MAX_ITER = 12
-#: A proven radius of at most this relative size: the eigensolver's own error on these
-#: roots is ~cond * eps * |A| (1e-13 relative and more), and the one-set comparison in the
-#: tests asks 1e-9.
-_ACCURACY = 1e-11
-#: The upper roots are kept this far (relative to the largest |root|) from the real axis,
+#: The largest proven radius, relative to |z|, of a certified root.  It is a worst-case
+#: bound; the actual differences from the eigensolver are round-off (~1e-14, see the tests).
+_ACCURACY = 1e-10
+#: Upper roots are kept this far (relative to the largest |root|) from the real axis,
 #: 1000 times modal_analysis's 1e-9 test: the eigensolver's roots are classified alike.
 _REAL = 1e-6
 
 
 def _rounding(n):
-    """Relative bound on the rounding of the expansion: each of its products takes at most
-    n - 1 multiplications and n additions, plus the ~4 operations forming an entry (and one
-    more for the derivative); a complex operation errs by at most sqrt(2) eps."""
-    return np.sqrt(2) * (2 * n + 5) * np.finfo(float).eps
+    """Relative bound (times the magnitude expansion) on the rounding of p and p'.
+
+    A coefficient is a sum of products along the expansion: n levels, each one
+    multiplication, at most 2 additions of the product of polynomials and n - 1 of the
+    Laplace sum, so at most n (n + 2) rounded operations; Horner's rule in complex
+    arithmetic adds 2 operations per degree (2N = 4n), each erring by at most sqrt(2) eps.
+    """
+    return np.sqrt(2) * (n * (n + 2) + 4 * n) * np.finfo(float).eps
 
 
-def damped_roots(w2, Cm, Km):
-    """The upper damped roots of each set, by Newton's method, and whether each row is certified.
+def damped_roots(Cm, Km):
+    """The upper damped roots of each set, and whether each row is certified.
 
     Parameters
     ----------
-    w2 : ndarray (m, n)
-        Undamped ``w^2`` [rad^2/s^2] (only for the start values' order: mode j starts from
-        its own decoupled root).
     Cm, Km : ndarray (m, n, n)
         ``phi^T C phi`` [1/s] and ``phi^T K phi`` [1/s^2], symmetric.
 
     Returns
     -------
     roots : ndarray of complex (m, n)
-        One root of each conjugate pair [rad/s], ``Im > 0``, in the modes' start order
-        (not yet assigned to modes).
+        One root of each conjugate pair [rad/s], ``Im > 0``, in the order of the modes
+        they started from (not yet assigned to modes: that is the caller's projection).
     certified : ndarray of bool (m,)
         Rows whose roots are proven complete and accurate (see the module notes).
     """
-    m, n = w2.shape
+    m, n = Cm.shape[:2]
     roots = np.full((m, n), np.nan, complex)
     certified = np.zeros(m, bool)
-    for start in range(0, m, _BLOCK):
-        part = slice(start, start + _BLOCK)
-        roots[part], certified[part] = _block_roots(Cm[part], Km[part])
+    coef = characteristic_polynomial(Cm, Km)
+    # row sums of |Cm| and |Km|: the rounding scale (see _certify)
+    scale = np.stack([np.abs(Cm).sum(axis=-1), np.abs(Km).sum(axis=-1)])  # (2, m, n)
+    with np.errstate(all="ignore"):  # a NaN row is not certified
+        z = _start(Cm, Km)
+        for start in range(0, m, _BLOCK):
+            part = slice(start, start + _BLOCK)
+            roots[part], certified[part] = _block_roots(z[part], coef[:, part], scale[:, part])
     return roots, certified
 
 
-def _block_roots(Cm, Km):
-    """Roots (b, n) and certified (b,) of one block: Aberth-Ehrlich steps until a row's
-    Newton quotients are below :data:`_CLOSE` ``|z|``, one more step, then the row is
-    certified at that last point (where its quotients are at round-off)."""
-    b, n = Cm.shape[:2]
-    c = np.moveaxis(Cm, 0, -1)[..., None]  # (n, n, b, 1): entries broadcast over the roots
-    k = np.moveaxis(Km, 0, -1)[..., None]
-    cd = np.einsum("ii...->...i", c[..., 0])  # (b, n) diagonal
-    kd = np.einsum("ii...->...i", k[..., 0])
+def characteristic_polynomial(Cm, Km):
+    """Coefficients (2n + 1, m), constant term first, of ``det(lambda^2 I + lambda Cm + Km)``."""
+    n = Cm.shape[-1]
+    one = np.ones((1, Cm.shape[0]))
+    entries = [[np.concatenate([Km[None, :, a, b], Cm[None, :, a, b]] + ([one] if a == b else []))
+                for b in range(n)] for a in range(n)]
+    memo = {}
+
+    def det(rows, cols):
+        r = rows[0]
+        if len(rows) == 1:
+            return entries[r][cols[0]]
+        if (rows, cols) not in memo:
+            total = np.zeros((2 * len(rows) + 1, one.shape[1]))
+            for i, col in enumerate(cols):
+                term = _times(entries[r][col], det(rows[1:], cols[:i] + cols[i + 1:]))
+                if i % 2 == 0:
+                    total[:len(term)] += term
+                else:
+                    total[:len(term)] -= term
+            memo[rows, cols] = total
+        return memo[rows, cols]
+
+    every = tuple(range(n))
+    return det(every, every)
+
+
+def _times(p, q):
+    """Product of two stacks of polynomials (deg + 1, m), constant term first."""
+    out = np.zeros((len(p) + len(q) - 1, p.shape[1]))
+    for i in range(len(p)):
+        out[i:i + len(q)] += p[i] * q
+    return out
+
+
+def _block_roots(z, coef, scale):
+    """Roots (b, n) and certified (b,) of one block, from the start values z (b, n) and the
+    coefficients (N + 1, b): Aberth-Ehrlich steps until a row's Newton quotients are below
+    :data:`_CLOSE` ``|z|``, one more step, then the row is certified at that last point
+    (where its quotients are at round-off)."""
+    b, n = z.shape
     roots = np.full((b, n), np.nan, complex)
     certified = np.zeros(b, bool)
-    with np.errstate(all="ignore"):
-        z = _start(c, k, cd, kd)
-        rows = np.arange(b)  # the rows still iterating, and whether each takes its last step
-        last = np.zeros(b, bool)
-        for _ in range(_MAX_ITER):
-            f, df = _det(_entries(z, c, k))
-            newton = f / df
-            if last.any():
-                magnitudes = _entries(z[last], c[:, :, last], k[:, :, last], absolute=True)
-                roots[rows[last]], certified[rows[last]] = _certify(
-                    z[last], newton[last], df[last], magnitudes)
-            # a NaN quotient also ends the row (it is then not certified)
-            close = np.all(~(np.abs(newton) > _CLOSE * np.abs(z)), axis=-1)
-            if last.any():
-                keep = ~last
-                rows, z, newton, close = rows[keep], z[keep], newton[keep], close[keep]
-                c, k = c[:, :, keep], k[:, :, keep]
-                if not rows.size:
-                    break
-            z = z - _aberth(z, newton)
-            last = close
-        roots[rows] = z  # not converged in _MAX_ITER steps: not certified
+    rows = np.arange(b)  # the rows still iterating, and whether each takes its last step
+    last = np.zeros(b, bool)
+    for _ in range(_MAX_ITER):
+        p, dp = _horner(coef, z)
+        newton = p / dp
+        if last.any():
+            roots[rows[last]], certified[rows[last]] = _certify(
+                z[last], p[last], dp[last], scale[:, last])
+            keep = ~last
+            rows, z, newton = rows[keep], z[keep], newton[keep]
+            coef, scale = coef[:, keep], scale[:, keep]
+            if not rows.size:
+                break
+        # a NaN quotient also ends the row (it is then not certified)
+        last = np.all(~(np.abs(newton) > _CLOSE * np.abs(z)), axis=-1)
+        z = z - _aberth(z, newton)
+    roots[rows] = z  # not converged in _MAX_ITER steps: not certified
     return roots, certified
 
 
-def _start(c, k, cd, kd):
+def _horner(coef, z):
+    """``p(z), p'(z)`` (b, n) of the monic polynomials coef (N + 1, b), constant term first."""
+    p = np.ones_like(z)
+    dp = np.zeros_like(z)
+    for k in range(len(coef) - 2, -1, -1):
+        dp = dp * z + p
+        p = p * z + coef[k][:, None]
+    return p, dp
+
+
+def _start(Cm, Km):
     """Start values (b, n): each mode's decoupled root ``mu_j`` with the second-order
     correction of its coupling to the others, ``sum_k Q_jk^2 / Q_kk`` over ``dQ_jj``
     (the Schur complement of the other modes at ``mu_j``, one Newton step)."""
-    n = cd.shape[-1]
+    n = Cm.shape[-1]
+    cd, kd = np.einsum("...ii->...i", Cm), np.einsum("...ii->...i", Km)
     mu = -cd / 2 + 1j * np.sqrt(np.abs(kd - cd**2 / 4))
     shift = np.zeros_like(mu)
     for other in range(n):
-        coupling = mu * c[:, other, :, 0].T + k[:, other, :, 0].T  # Q_j,other(mu_j)
+        coupling = mu * Cm[:, :, other] + Km[:, :, other]  # Q_j,other(mu_j)
         coupling[:, other] = 0
         shift += coupling**2 / (mu * (mu + cd[:, other:other + 1]) + kd[:, other:other + 1])
     return mu + shift / (2 * mu + cd)
 
 
 def _aberth(z, newton):
-    """The Aberth-Ehrlich step (b, n) from the Newton steps ``f / f'``: Newton on f divided
-    by the other iterates' factors (the other upper roots and every conjugate), so that two
-    modes' iterates repel each other instead of meeting at one root."""
+    """The Aberth-Ehrlich step (b, n) from the Newton quotients ``p / p'``: Newton on p over
+    the other iterates' factors (the other upper roots and every conjugate)."""
     n = z.shape[-1]
     near = _reciprocal(z[:, :, None] - z[:, None, :])  # (b, j, k)
     near[:, np.arange(n), np.arange(n)] = 0
@@ -143,64 +187,30 @@ def _reciprocal(w):
     return np.conj(w) / (w.real**2 + w.imag**2)
 
 
-def _entries(z, c, k, absolute=False):
-    """Q and dQ/dlambda at z as nested lists of (b, r) arrays (or their magnitude bounds)."""
-    n = len(c)
-    if absolute:
-        z, c, k = np.abs(z), np.abs(c), np.abs(k)
-    Q = [[None] * n for _ in range(n)]
-    dQ = [[None] * n for _ in range(n)]
-    for a in range(n):
-        Q[a][a] = z * (z + c[a, a]) + k[a, a]
-        dQ[a][a] = 2 * z + c[a, a]
-        for b in range(a + 1, n):
-            Q[a][b] = Q[b][a] = z * c[a, b] + k[a, b]
-            dQ[a][b] = dQ[b][a] = c[a, b]
-    return Q, dQ
-
-
-def _det(entries, signed=True):
-    """``(det Q, d det Q / dlambda)`` by Laplace expansion along the first remaining row,
-    every minor computed once; ``signed=False`` adds every term (the bound of the expansion
-    of |Q|)."""
-    Q, dQ = entries
-    memo = {}
-
-    def det(rows, cols):
-        r = rows[0]
-        if len(rows) == 1:
-            return Q[r][cols[0]], dQ[r][cols[0]]
-        if (rows, cols) not in memo:
-            value = deriv = None
-            for i, col in enumerate(cols):
-                d, dd = det(rows[1:], cols[:i] + cols[i + 1:])
-                term, dterm = Q[r][col] * d, dQ[r][col] * d + Q[r][col] * dd
-                if value is None:
-                    value, deriv = term, dterm
-                elif i % 2 == 0 or not signed:
-                    value, deriv = value + term, deriv + dterm
-                else:
-                    value, deriv = value - term, deriv - dterm
-            memo[rows, cols] = value, deriv
-        return memo[rows, cols]
-
-    every = tuple(range(len(Q)))
-    return det(every, every)
-
-
-def _certify(z, newton, df, magnitudes):
+def _certify(z, p, dp, scale):
     """The roots z (r, n) with ``Im > 0`` (a conjugate found stands for its pair), and the
-    rows (r,) proven complete and accurate (module notes), from the Newton quotients
-    ``f / f'`` and f' at z; ``magnitudes``: :func:`_entries` of |Q| there."""
+    rows (r,) proven complete and accurate (module notes), from p and p' at z and the row
+    sums ``scale`` (2, r, n) of |Cm| and |Km|.
+
+    The rounding of a coefficient is at most :func:`_rounding` times the same expansion of
+    the entries' magnitudes (every term added: the permanent of |Q|), and Horner's at most
+    that times its value at |z|.  The permanent's polynomial is dominated, coefficient by
+    coefficient, by the product of the row sums ``P(x) = prod_a (x^2 + x r_a + s_a)``
+    (which expands into every term of the permanent and more, all non-negative), so p and
+    p' err by at most ``eps P(|z|)`` and ``eps P'(|z|)``.
+    """
     n = z.shape[-1]
-    z = np.where(z.imag < 0, np.conj(z), z)  # the same pair of roots
-    bound, dbound = _det(magnitudes, signed=False)
+    z = np.where(z.imag < 0, np.conj(z), z)
+    x = np.abs(z)[..., None]  # (r, n roots, 1) against the rows (r, 1, n)
+    r_a, s_a = scale[0][:, None, :], scale[1][:, None, :]
+    factors = x * (x + r_a) + s_a
+    bound = factors.prod(axis=-1)
+    dbound = bound * ((2 * x + r_a) / factors).sum(axis=-1)
     eps = _rounding(n)
-    slope = np.abs(df) - eps * dbound
-    # |f| + rounding over |f'| - rounding, with |f| = |newton| |f'|
-    radius = np.where(slope > 0, 2 * n * (np.abs(newton * df) + eps * bound) / slope, np.inf)
-    scale = np.abs(z).max(axis=-1, keepdims=True)
-    ok = np.all((radius <= _ACCURACY * np.abs(z)) & (z.imag - radius > _REAL * scale), axis=-1)
+    slope = np.abs(dp) - eps * dbound
+    radius = np.where(slope > 0, 2 * n * (np.abs(p) + eps * bound) / slope, np.inf)
+    top = np.abs(z).max(axis=-1, keepdims=True)
+    ok = np.all((radius <= _ACCURACY * np.abs(z)) & (z.imag - radius > _REAL * top), axis=-1)
     # disjoint disks: z_i apart from z_j (i != j) and from every conjugate (the conjugate of
     # z_i itself is covered above: Im z_i > R_i)
     apart = radius[:, :, None] + radius[:, None, :]
