@@ -48,10 +48,12 @@ def _rounding(n):
 
     A coefficient is a sum of products along the expansion: n levels, each one
     multiplication, at most 2 additions of the product of polynomials and n - 1 of the
-    Laplace sum, so at most n (n + 2) rounded operations; Horner's rule in complex
-    arithmetic adds 2 operations per degree (2N = 4n), each erring by at most sqrt(2) eps.
+    Laplace sum, so at most n (n + 2) rounded real operations; each step of Horner's rule
+    in complex arithmetic (a multiplication, within sqrt(2) gamma_2, and an addition) at
+    most 4 more, over 2n steps.  In units of the unit round-off u = eps / 2, with 1 %
+    for the second-order terms of gamma_k = k u / (1 - k u).
     """
-    return np.sqrt(2) * (n * (n + 2) + 4 * n) * np.finfo(float).eps
+    return 1.01 * (n * (n + 2) + 8 * n) * np.finfo(float).eps / 2
 
 
 def damped_roots(Cm, Km):
@@ -74,8 +76,7 @@ def damped_roots(Cm, Km):
     roots = np.full((m, n), np.nan, complex)
     certified = np.zeros(m, bool)
     coef = characteristic_polynomial(Cm, Km)
-    # row sums of |Cm| and |Km|: the rounding scale (see _certify)
-    scale = np.stack([np.abs(Cm).sum(axis=-1), np.abs(Km).sum(axis=-1)])  # (2, m, n)
+    scale = characteristic_polynomial(Cm, Km, absolute=True)
     with np.errstate(all="ignore"):  # a NaN row is not certified
         z = _start(Cm, Km)
         for start in range(0, m, _BLOCK):
@@ -84,9 +85,16 @@ def damped_roots(Cm, Km):
     return roots, certified
 
 
-def characteristic_polynomial(Cm, Km):
-    """Coefficients (2n + 1, m), constant term first, of ``det(lambda^2 I + lambda Cm + Km)``."""
+def characteristic_polynomial(Cm, Km, absolute=False):
+    """Coefficients (2n + 1, m), constant term first, of ``det(lambda^2 I + lambda Cm + Km)``.
+
+    ``absolute=True``: the same expansion of the entries' magnitudes with every term added
+    (the permanent of |Q|: the scale of the rounding of the coefficients and of Horner's
+    rule).
+    """
     n = Cm.shape[-1]
+    if absolute:
+        Cm, Km = np.abs(Cm), np.abs(Km)
     one = np.ones((1, Cm.shape[0]))
     entries = [[np.concatenate([Km[None, :, a, b], Cm[None, :, a, b]] + ([one] if a == b else []))
                 for b in range(n)] for a in range(n)]
@@ -100,7 +108,7 @@ def characteristic_polynomial(Cm, Km):
             total = np.zeros((2 * len(rows) + 1, one.shape[1]))
             for i, col in enumerate(cols):
                 term = _times(entries[r][col], det(rows[1:], cols[:i] + cols[i + 1:]))
-                if i % 2 == 0:
+                if i % 2 == 0 or absolute:
                     total[:len(term)] += term
                 else:
                     total[:len(term)] -= term
@@ -189,23 +197,16 @@ def _reciprocal(w):
 
 def _certify(z, p, dp, scale):
     """The roots z (r, n) with ``Im > 0`` (a conjugate found stands for its pair), and the
-    rows (r,) proven complete and accurate (module notes), from p and p' at z and the row
-    sums ``scale`` (2, r, n) of |Cm| and |Km|.
+    rows (r,) proven complete and accurate (module notes), from p and p' at z and the
+    coefficients ``scale`` (N + 1, r) of the magnitude expansion.
 
-    The rounding of a coefficient is at most :func:`_rounding` times the same expansion of
-    the entries' magnitudes (every term added: the permanent of |Q|), and Horner's at most
-    that times its value at |z|.  The permanent's polynomial is dominated, coefficient by
-    coefficient, by the product of the row sums ``P(x) = prod_a (x^2 + x r_a + s_a)``
-    (which expands into every term of the permanent and more, all non-negative), so p and
-    p' err by at most ``eps P(|z|)`` and ``eps P'(|z|)``.
+    The rounding of each coefficient is at most :func:`_rounding` times its magnitude
+    expansion, and so is Horner's rule's times ``sum_k |a_k| |z|^k``, itself at most the
+    magnitude expansion at |z|: p and p' err by at most ``eps S(|z|)``, ``eps S'(|z|)``.
     """
     n = z.shape[-1]
     z = np.where(z.imag < 0, np.conj(z), z)
-    x = np.abs(z)[..., None]  # (r, n roots, 1) against the rows (r, 1, n)
-    r_a, s_a = scale[0][:, None, :], scale[1][:, None, :]
-    factors = x * (x + r_a) + s_a
-    bound = factors.prod(axis=-1)
-    dbound = bound * ((2 * x + r_a) / factors).sum(axis=-1)
+    bound, dbound = _horner(scale, np.abs(z))
     eps = _rounding(n)
     slope = np.abs(dp) - eps * dbound
     radius = np.where(slope > 0, 2 * n * (np.abs(p) + eps * bound) / slope, np.inf)
