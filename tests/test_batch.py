@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from motovert.analysis.modal_batch import _undamped
+from motovert.analysis.modal_roots import damped_roots
 from motovert.analysis.ride_batch import ride_batch
 from motovert.errors import InputError, ParameterError
 from motovert.modal import generalised_eigh, modal_analysis, modal_batch
@@ -45,6 +46,14 @@ def _assert_rows_equal(model, samples, batch):
         assert np.all(np.diff(batch.undamped_frequency_hz[i]) >= 0)
 
 
+def _certified(model, samples):
+    """Rows whose damped roots take the certified Newton path (the others: eigvals)."""
+    numeric = model.linear.evaluate({**model.values(), **samples})
+    _, phi = _undamped(numeric.M, numeric.K)
+    pt = np.swapaxes(phi, -1, -2)
+    return damped_roots(pt @ numeric.C @ phi, pt @ numeric.K @ phi)[1]
+
+
 def test_modal_batch_rows_equal_modal_analysis_on_random_motorcycle_sets():
     model = get_model("motorcycle")
     rng = np.random.default_rng(11)
@@ -54,6 +63,9 @@ def test_modal_batch_rows_equal_modal_analysis_on_random_motorcycle_sets():
                for k in ("k_sf", "k_sr", "c_sf", "c_sr", "m_s", "I_y", "m_uf", "a")}
     samples["c_sf"][:8] *= 25  # one overdamped mode: the paired real roots
     samples["c_sr"][4:8] *= 25  # two overdamped modes: the one-set path
+    # both root paths are compared below: the overdamped rows fall back to eigvals
+    certified = _certified(model, samples)
+    assert not certified[:8].any() and certified[8:].sum() >= 30
     samples["m_s"][10] = -5.0  # out of range: marked, not fatal
     samples["k_sf"][11] = 1e300  # too extreme for double precision
     samples["m_uf"][12] = np.nan
@@ -66,12 +78,30 @@ def test_modal_batch_rows_equal_modal_analysis_on_random_motorcycle_sets():
 
 
 @pytest.mark.parametrize("name, keys", [("motorcycle_rider", ("k_r", "c_r", "m_r", "c_sf")),
-                                        ("half_car", ("k_f", "c_r", "I_y"))])
+                                        ("half_car", ("k_f", "c_r", "I_y")),
+                                        # a coupled (non-diagonal) mass matrix
+                                        ("motorcycle_inplane", ("k_sf", "c_sr", "m_s", "I_y"))])
 def test_modal_batch_rows_equal_modal_analysis_on_other_models(name, keys):
     model = get_model(name)
     rng = np.random.default_rng(5)
     base = model.values()
     samples = {k: base[k] * np.exp(0.4 * rng.standard_normal(25)) for k in keys}
+    assert _certified(model, samples).sum() >= 15  # mostly the Newton path
+    _assert_rows_equal(model, samples, modal_batch(model, samples=samples))
+
+
+def test_modal_batch_nearly_repeated_modes_fall_back_and_equal_modal_analysis():
+    # the half car decouples when k_f a = k_r b and c_f a = c_r b; bounce and pitch then
+    # have the same roots when I_y = a b m_s: split by a relative 1e-7 ... 0.3
+    model = get_model("half_car")
+    p = model.values()
+    split = np.array([1e-7, 1e-5, 1e-3, 0.3])
+    samples = {"k_r": np.full(4, p["k_f"] * p["a"] / p["b"]),
+               "c_r": np.full(4, p["c_f"] * p["a"] / p["b"]),
+               "I_y": p["a"] * p["b"] * p["m_s"] * (1 + split)}
+    # the two nearest splits cannot be proven apart: eigvals; the widest one is certified
+    certified = _certified(model, samples)
+    assert not certified[:2].any() and certified[-1]
     _assert_rows_equal(model, samples, modal_batch(model, samples=samples))
 
 

@@ -175,8 +175,9 @@ def _start(Cm, Km):
     shift = np.zeros_like(mu)
     for other in range(n):
         coupling = mu * Cm[:, :, other] + Km[:, :, other]  # Q_j,other(mu_j)
-        coupling[:, other] = 0
-        shift += coupling**2 / (mu * (mu + cd[:, other:other + 1]) + kd[:, other:other + 1])
+        term = coupling**2 / (mu * (mu + cd[:, other:other + 1]) + kd[:, other:other + 1])
+        term[:, other] = 0  # the mode itself (0 / 0 when it is decoupled)
+        shift += np.where(np.isfinite(term), term, 0)  # two equal decoupled roots: mu
     return mu + shift / (2 * mu + cd)
 
 
