@@ -183,17 +183,21 @@ def _start(Cm, Km):
 
 def _aberth(z, newton):
     """The Aberth-Ehrlich step (b, n) from the Newton quotients ``p / p'``: Newton on p over
-    the other iterates' factors (the other upper roots and every conjugate)."""
+    the other iterates' factors (the other upper roots and every conjugate).
+
+    A root z_k and its conjugate pull as the real quadratic ``q_k = (z - z_k)(z - conj z_k)``:
+    ``1 / (z - z_k) + 1 / (z - conj z_k) = q_k' / q_k``, with ``q_k' = 2 (z - Re z_k)``;
+    z_j's own conjugate pulls as ``1 / (2 i Im z_j)``.
+    """
     n = z.shape[-1]
-    near = _reciprocal(z[:, :, None] - z[:, None, :])  # (b, j, k)
-    near[:, np.arange(n), np.arange(n)] = 0
-    pull = near.sum(axis=-1) + _reciprocal(z[:, :, None] - np.conj(z[:, None, :])).sum(axis=-1)
-    return newton / (1 - newton * pull)
-
-
-def _reciprocal(w):
-    """1 / w by its conjugate over |w|^2 (numpy's complex division is ~8x slower)."""
-    return np.conj(w) / (w.real**2 + w.imag**2)
+    x, r2 = z.real[:, None, :], (z.real**2 + z.imag**2)[:, None, :]  # of z_k
+    zj = z[:, :, None]
+    q = zj * (zj - 2 * x) + r2  # (b, j, k)
+    dq = 2 * (zj - x)
+    pull = (dq * np.conj(q) / (q.real**2 + q.imag**2))  # numpy's complex division: ~8x slower
+    pull[:, np.arange(n), np.arange(n)] = 0
+    own = 0.5j / z.imag  # 1 / (z - conj z) = 1 / (2 i Im z) = -i / (2 Im z)
+    return newton / (1 - newton * (pull.sum(axis=-1) - own))
 
 
 def _certify(z, p, dp, scale):
