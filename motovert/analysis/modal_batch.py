@@ -9,9 +9,14 @@ with stacked numpy linear algebra instead of a Python loop:
    M, the Cholesky factor is ``sqrt(diag M)``: no factorisation needed), and each mode's
    name from the kinetic-energy shares, as :func:`motovert.modal.energy_shares` and the
    naming rule of ``modal_analysis``.
-3. The damped eigenvalues of the first-order state matrix (``numpy.linalg.eigvals``, no
-   eigenvectors).  ``modal_analysis`` assigns them to the undamped modes by the modal
-   projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector, ``eta = phi^T M v``; in modal
+3. The damped eigenvalues of the first-order state matrix, as the roots of
+   ``det(lambda^2 I + lambda phi^T C phi + phi^T K phi)`` found from each undamped mode by
+   :func:`~motovert.analysis.modal_roots.damped_roots` (Aberth-Newton steps on the
+   characteristic polynomial, products of whole arrays) wherever they are proven complete
+   and accurate; ``numpy.linalg.eigvals`` (no eigenvectors) for every other row (an
+   overdamped mode, nearly repeated roots).  ``modal_analysis`` assigns them to the
+   undamped modes by the modal projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector,
+   ``eta = phi^T M v``; in modal
    coordinates ``v = phi x`` that is ``x`` itself, the null vector of the complex
    symmetric ``Q = lambda^2 I + lambda phi^T C phi + phi^T K phi``, whose adjugate is
    ``c x x^T``: the shares ``|x_j|^2 / sum |x|^2`` are Q's principal cofactors over their
