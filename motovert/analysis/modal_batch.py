@@ -279,7 +279,7 @@ def _chunk_modes(M, C, K, coords, code):
 
 
 def _pairs(M, C, K, w2, Cm, Km):
-    """Each row's root pairs, as :func:`_groups`, and its rates |lambda| (m, 2n).
+    """Each row's root pairs, as :func:`_groups`, and its rates ``|lambda|`` (m, 2n).
 
     The certified Newton roots of :func:`~motovert.analysis.modal_roots.damped_roots`
     (n complex pairs, proven complete) where it succeeds; ``numpy.linalg.eigvals`` of the

@@ -19,7 +19,7 @@ goes back to ``numpy.linalg.eigvals`` (the caller's fallback):
 * The 2n disks are pairwise disjoint, so they hold 2n distinct roots: all of them, every
   one simple, n complex-conjugate pairs and no real root.
 * ``R_j <= `` :data:`_ACCURACY` ``|z_j|`` and ``|Im z_j| - R_j > `` :data:`_REAL` times
-  the largest |root|: ``modal_analysis`` (which calls a root real when ``|Im| <= 1e-9``
+  the largest ``|root|``: ``modal_analysis`` (which calls a root real when ``|Im| <= 1e-9``
   times the largest) sees the same n complex pairs.
 """
 
@@ -38,8 +38,8 @@ _MAX_ITER = 12
 #: The largest proven radius, relative to |z|, of a certified root.  It is a worst-case
 #: bound; the actual differences from the eigensolver are round-off (~1e-14, see the tests).
 _ACCURACY = 1e-10
-#: Upper roots are kept this far (relative to the largest |root|) from the real axis,
-#: 1000 times modal_analysis's 1e-9 test: the eigensolver's roots are classified alike.
+#: Upper roots are kept this far (relative to the largest |root|, at least 1 rad/s) from the
+#: real axis, 1000 times modal_analysis's 1e-9 test: its roots are classified alike.
 _REAL = 1e-6
 
 
@@ -50,10 +50,11 @@ def _rounding(n):
     multiplication, at most 2 additions of the product of polynomials and n - 1 of the
     Laplace sum, so at most n (n + 2) rounded real operations; each step of Horner's rule
     in complex arithmetic (a multiplication, within sqrt(2) gamma_2, and an addition) at
-    most 4 more, over 2n steps.  In units of the unit round-off u = eps / 2, with 1 %
-    for the second-order terms of gamma_k = k u / (1 - k u).
+    most 4 more, over 2n steps, and as many again for p', whose recurrence also carries
+    p's.  In units of the unit round-off u = eps / 2, with 1 % for the second-order terms
+    of gamma_k = k u / (1 - k u).
     """
-    return 1.01 * (n * (n + 2) + 8 * n) * np.finfo(float).eps / 2
+    return 1.01 * (n * (n + 2) + 16 * n) * np.finfo(float).eps / 2
 
 
 def damped_roots(Cm, Km):
@@ -89,7 +90,7 @@ def characteristic_polynomial(Cm, Km, absolute=False):
     """Coefficients (2n + 1, m), constant term first, of ``det(lambda^2 I + lambda Cm + Km)``.
 
     ``absolute=True``: the same expansion of the entries' magnitudes with every term added
-    (the permanent of |Q|: the scale of the rounding of the coefficients and of Horner's
+    (the permanent of ``|Q|``: the scale of the rounding of the coefficients and of Horner's
     rule).
     """
     n = Cm.shape[-1]
@@ -207,7 +208,7 @@ def _certify(z, p, dp, scale):
 
     The rounding of each coefficient is at most :func:`_rounding` times its magnitude
     expansion, and so is Horner's rule's times ``sum_k |a_k| |z|^k``, itself at most the
-    magnitude expansion at |z|: p and p' err by at most ``eps S(|z|)``, ``eps S'(|z|)``.
+    magnitude expansion at ``|z|``: p and p' err by at most ``eps S(|z|)``, ``eps S'(|z|)``.
     """
     n = z.shape[-1]
     z = np.where(z.imag < 0, np.conj(z), z)
@@ -215,7 +216,7 @@ def _certify(z, p, dp, scale):
     eps = _rounding(n)
     slope = np.abs(dp) - eps * dbound
     radius = np.where(slope > 0, 2 * n * (np.abs(p) + eps * bound) / slope, np.inf)
-    top = np.abs(z).max(axis=-1, keepdims=True)
+    top = np.maximum(np.abs(z).max(axis=-1, keepdims=True), 1.0)  # modal_analysis's scale
     ok = np.all((radius <= _ACCURACY * np.abs(z)) & (z.imag - radius > _REAL * top), axis=-1)
     # disjoint disks: z_i apart from z_j (i != j) and from every conjugate (the conjugate of
     # z_i itself is covered above: Im z_i > R_i)
