@@ -30,10 +30,10 @@ __all__ = ["damped_roots", "characteristic_polynomial"]
 #: Sets per block: the (block, n) intermediates of the iteration stay in the cache, and the
 #: blocks are large enough that numpy's per-call overhead is small.
 _BLOCK = 1024
-#: A row takes one more step once its Newton quotients are below this times |z| (the
-#: convergence is cubic: that step reaches round-off); a row not there within _MAX_ITER
-#: steps is not certified.
-_CLOSE = 1e-5
+#: A row is tried for certification one step after its Newton quotients are below this
+#: times |z| (the convergence is cubic: that step nears round-off); a row not certified
+#: within _MAX_ITER steps goes to the eigensolver.
+_CLOSE = 1e-4
 _MAX_ITER = 12
 #: The largest proven radius, relative to |z|, of a certified root.  It is a worst-case
 #: bound; the actual differences from the eigensolver are round-off (~1e-14, see the tests).
@@ -130,29 +130,31 @@ def _times(p, q):
 
 def _block_roots(z, coef, scale):
     """Roots (b, n) and certified (b,) of one block, from the start values z (b, n) and the
-    coefficients (N + 1, b): Aberth-Ehrlich steps until a row's Newton quotients are below
-    :data:`_CLOSE` ``|z|``, one more step, then the row is certified at that last point
-    (where its quotients are at round-off)."""
+    coefficients (N + 1, b): Aberth-Ehrlich steps; a row whose Newton quotients were below
+    :data:`_CLOSE` ``|z|`` before its last step is certified if it can be (its quotients are
+    then near round-off), else it steps on, up to :data:`_MAX_ITER` steps."""
     b, n = z.shape
     roots = np.full((b, n), np.nan, complex)
     certified = np.zeros(b, bool)
-    rows = np.arange(b)  # the rows still iterating, and whether each takes its last step
-    last = np.zeros(b, bool)
+    rows = np.arange(b)  # the rows still iterating, and whether each may be certified now
+    close = np.zeros(b, bool)
     for _ in range(_MAX_ITER):
         p, dp = _horner(coef, z)
         newton = p / dp
-        if last.any():
-            roots[rows[last]], certified[rows[last]] = _certify(
-                z[last], p[last], dp[last], scale[:, last])
-            keep = ~last
+        done = ~np.all(np.isfinite(newton), axis=-1)  # no root from here: not certified
+        if close.any():
+            zc, ok = _certify(z[close], p[close], dp[close], scale[:, close])
+            mine = rows[close][ok]
+            roots[mine], certified[mine] = zc[ok], True
+            done[np.flatnonzero(close)[ok]] = True
+        if done.any():
+            keep = ~done
             rows, z, newton = rows[keep], z[keep], newton[keep]
             coef, scale = coef[:, keep], scale[:, keep]
             if not rows.size:
                 break
-        # a NaN quotient also ends the row (it is then not certified)
-        last = np.all(~(np.abs(newton) > _CLOSE * np.abs(z)), axis=-1)
+        close = np.all(np.abs(newton) <= _CLOSE * np.abs(z), axis=-1)
         z = z - _aberth(z, newton)
-    roots[rows] = z  # not converged in _MAX_ITER steps: not certified
     return roots, certified
 
 
