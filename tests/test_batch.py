@@ -206,3 +206,25 @@ def test_ride_batch_quarter_car_against_the_lyapunov_variances():
                     assert batch.rms[o][i, j, k] == pytest.approx(ref.rms[o], rel=1e-4)
                 assert batch.weighted_acc_wk[i, j, k] == pytest.approx(ref.weighted_acc_wk,
                                                                        rel=1e-4)
+
+
+def test_modal_batch_marks_the_sets_whose_rates_spread_too_far():
+    # the undamped quarter car's closed-form spread crosses MAX_RATE_SPREAD (1e6) between
+    # k_t = 4e15 and 5e15 (tests/test_hostile_api.py); modal_analysis refuses exactly those
+    model = get_model("quarter_car")
+    k_t = np.array([1e14, 4e15, 5e15, 1e16, 1e17])
+    samples = {"m_s": np.full(5, 118.0), "m_u": np.full(5, 22.0), "k_s": np.full(5, 2.4e4),
+               "c_s": np.zeros(5), "c_t": np.zeros(5), "k_t": k_t}
+    # the two accepted sets take the certified roots, the others eigvals: both mark
+    assert _certified(model, samples).tolist() == [True, True, False, False, False]
+    batch = modal_batch(model, samples=samples)
+    refused = []
+    for i in range(5):
+        try:
+            modal_analysis(model, _set(model, samples, i))
+            refused.append(False)
+        except ParameterError:
+            refused.append(True)
+    assert refused == [False, False, True, True, True]
+    assert (~batch.valid).tolist() == refused
+    assert batch.failures() == {"too extreme for double precision": 3}

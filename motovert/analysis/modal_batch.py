@@ -198,6 +198,10 @@ def _undamped(M, K):
     n = M.shape[-1]
     d = np.einsum("...ii->...i", M)
     diagonal = np.all((M == 0) | np.eye(n, dtype=bool), axis=(-2, -1))
+    if diagonal.all():  # every built-in model but the in-plane ones: no copies
+        s = 1.0 / np.sqrt(d)
+        w2, y = np.linalg.eigh(K * s[..., :, None] * s[..., None, :])
+        return w2, s[..., :, None] * y
     w2, phi = np.empty(M.shape[:-1]), np.empty(M.shape)
     rows = np.flatnonzero(diagonal)
     if rows.size:
@@ -279,7 +283,8 @@ def _chunk_modes(M, C, K, coords, code):
 
 
 def _pairs(M, C, K, w2, Cm, Km):
-    """Each row's root pairs, as :func:`_groups`, and its rates ``|lambda|`` (m, 2n).
+    """Each row's root pairs, as :func:`_groups`, and its largest and smallest rate
+    ``|lambda|`` (m, 2).
 
     The certified Newton roots of :func:`~motovert.analysis.modal_roots.damped_roots`
     (n complex pairs, proven complete) where it succeeds; ``numpy.linalg.eigvals`` of the
@@ -292,13 +297,18 @@ def _pairs(M, C, K, w2, Cm, Km):
     if n <= _MAX_PERMUTED:
         first, certified = damped_roots(Cm, Km)
     second, real_pair, fast = np.conj(first), np.zeros((m, n), bool), certified.copy()
-    rates = np.abs(np.concatenate([first, first], axis=-1))
+    rates = _extremes(np.abs(first))  # a conjugate pair's two rates are one
     rest = np.flatnonzero(~certified)
     if rest.size:
         lam = state_eigenvalues(M[rest], C[rest], K[rest])
         first[rest], second[rest], real_pair[rest], fast[rest] = _groups(lam, n)
-        rates[rest] = np.abs(lam)
+        rates[rest] = _extremes(np.abs(lam))
     return first, second, real_pair, fast, rates
+
+
+def _extremes(rates):
+    """The largest and smallest rate (m, 2) of each row: all that the spread check reads."""
+    return np.stack([rates.max(axis=-1), rates.min(axis=-1)], axis=-1)
 
 
 def _groups(lam, n):
