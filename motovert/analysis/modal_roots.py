@@ -27,9 +27,10 @@ import numpy as np
 
 __all__ = ["damped_roots", "characteristic_polynomial"]
 
-#: Sets per block: the (block, n) intermediates of the iteration stay in the cache, and the
-#: blocks are large enough that numpy's per-call overhead is small.
-_BLOCK = 1024
+#: Sets per block of the iteration: large enough that numpy's per-call overhead is small
+#: (the roots of 10^5 sets took 1.3x the CPU time in blocks of 1024, 2.5x in 256; 4096 and
+#: 8192 were alike).
+_BLOCK = 4096
 #: A row is tried for certification one step after its Newton quotients are below this
 #: times |z| (the convergence is cubic: that step nears round-off); a row not certified
 #: within _MAX_ITER steps goes to the eigensolver.
