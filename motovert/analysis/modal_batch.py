@@ -9,9 +9,14 @@ with stacked numpy linear algebra instead of a Python loop:
    M, the Cholesky factor is ``sqrt(diag M)``: no factorisation needed), and each mode's
    name from the kinetic-energy shares, as :func:`motovert.modal.energy_shares` and the
    naming rule of ``modal_analysis``.
-3. The damped eigenvalues of the first-order state matrix (``numpy.linalg.eigvals``, no
-   eigenvectors).  ``modal_analysis`` assigns them to the undamped modes by the modal
-   projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector, ``eta = phi^T M v``; in modal
+3. The damped eigenvalues of the first-order state matrix, as the roots of
+   ``det(lambda^2 I + lambda phi^T C phi + phi^T K phi)`` found from each undamped mode by
+   :func:`~motovert.analysis.modal_roots.damped_roots` (Aberth-Newton steps on the
+   characteristic polynomial, products of whole arrays) wherever they are proven complete
+   and accurate; ``numpy.linalg.eigvals`` (no eigenvectors) for every other row (an
+   overdamped mode, nearly repeated roots).  ``modal_analysis`` assigns them to the
+   undamped modes by the modal projection ``|eta_j|^2 / sum |eta|^2`` of each eigenvector,
+   ``eta = phi^T M v``; in modal
    coordinates ``v = phi x`` that is ``x`` itself, the null vector of the complex
    symmetric ``Q = lambda^2 I + lambda phi^T C phi + phi^T K phi``, whose adjugate is
    ``c x x^T``: the shares ``|x_j|^2 / sum |x|^2`` are Q's principal cofactors over their
@@ -38,6 +43,7 @@ from motovert.analysis._batch import (
     evaluate_chunk,
     mark_rate_spread,
 )
+from motovert.analysis.modal_roots import damped_roots
 
 __all__ = ["ModalBatch", "modal_batch"]
 
@@ -192,6 +198,10 @@ def _undamped(M, K):
     n = M.shape[-1]
     d = np.einsum("...ii->...i", M)
     diagonal = np.all((M == 0) | np.eye(n, dtype=bool), axis=(-2, -1))
+    if diagonal.all():  # every built-in model but the in-plane ones: no copies
+        s = 1.0 / np.sqrt(d)
+        w2, y = np.linalg.eigh(K * s[..., :, None] * s[..., None, :])
+        return w2, s[..., :, None] * y
     w2, phi = np.empty(M.shape[:-1]), np.empty(M.shape)
     rows = np.flatnonzero(diagonal)
     if rows.size:
@@ -246,23 +256,21 @@ def _chunk_modes(M, C, K, coords, code):
     with np.errstate(all="ignore"):  # invalid rows carry the base matrices; NaN is per row
         try:
             w2, phi = _undamped(M, K)
-            lam = state_eigenvalues(M, C, K)
+            pt = np.swapaxes(phi, -1, -2)
+            Cm, Km = pt @ C @ phi, pt @ K @ phi
+            first, second, real_pair, fast, rates = _pairs(M, C, K, w2, Cm, Km)
         except np.linalg.LinAlgError:  # one singular set spoils the stack: all one by one
             return _rows_one_by_one(M, C, K, coords, code, values, names, np.arange(m))
-    code = mark_rate_spread(code, np.abs(lam))
+    code = mark_rate_spread(code, rates)
     shares = _shares(M, phi)
     good = np.all(np.isfinite(shares), axis=(-2, -1))
     code[(code == 0) & ~good] = 3
-    first, second, real_pair, fast = _groups(lam, n)
     fast &= (code == 0) & (n <= _MAX_PERMUTED)
     if fast.any():
         idx = np.flatnonzero(fast)
         sel = slice(None) if idx.size == m else idx  # no copies when every row is fast
-        p = phi[sel]
-        pt = np.swapaxes(p, -1, -2)
-        Cm, Km = pt @ C[sel] @ p, pt @ K[sel] @ p
         first, second = first[sel], second[sel]
-        order, sure = _assign(first, second, real_pair[sel], Cm, Km)
+        order, sure = _assign(first, second, real_pair[sel], Cm[sel], Km[sel])
         rows = np.arange(idx.size)[:, None]
         a, b = np.empty_like(first), np.empty_like(first)
         a[rows, order], b[rows, order] = first, second
@@ -272,6 +280,35 @@ def _chunk_modes(M, C, K, coords, code):
     names[named] = _name_rows(coords, shares[named])
     slow = np.flatnonzero((code == 0) & ~fast)
     return _rows_one_by_one(M, C, K, coords, code, values, names, slow)
+
+
+def _pairs(M, C, K, w2, Cm, Km):
+    """Each row's root pairs, as :func:`_groups`, and its largest and smallest rate
+    ``|lambda|`` (m, 2).
+
+    The certified Newton roots of :func:`~motovert.analysis.modal_roots.damped_roots`
+    (n complex pairs, proven complete) where it succeeds; ``numpy.linalg.eigvals`` of the
+    state matrix for the other rows (an overdamped mode, nearly repeated roots, no
+    convergence) and for models beyond :data:`_MAX_PERMUTED` modes.
+    """
+    m, n = w2.shape
+    first = np.zeros((m, n), complex)
+    certified = np.zeros(m, bool)
+    if n <= _MAX_PERMUTED:
+        first, certified = damped_roots(Cm, Km)
+    second, real_pair, fast = np.conj(first), np.zeros((m, n), bool), certified.copy()
+    rates = _extremes(np.abs(first))  # a conjugate pair's two rates are one
+    rest = np.flatnonzero(~certified)
+    if rest.size:
+        lam = state_eigenvalues(M[rest], C[rest], K[rest])
+        first[rest], second[rest], real_pair[rest], fast[rest] = _groups(lam, n)
+        rates[rest] = _extremes(np.abs(lam))
+    return first, second, real_pair, fast, rates
+
+
+def _extremes(rates):
+    """The largest and smallest rate (m, 2) of each row: all that the spread check reads."""
+    return np.stack([rates.max(axis=-1), rates.min(axis=-1)], axis=-1)
 
 
 def _groups(lam, n):
