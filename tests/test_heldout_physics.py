@@ -270,3 +270,202 @@ def test_quarter_car_file_ride_on_iso_road(qc_model):
         assert ride.rms[name] == pytest.approx(ours, rel=5e-3), name
     a_w = rms_from_psd(FGRID, (wk_weighting(FGRID) * np.abs(H["acc_s"]))**2 * road)
     assert ride.weighted_acc_wk == pytest.approx(a_w, rel=5e-3)
+
+
+# ------------------------------------- 2. two-wheel vehicles with a delayed rear wheel
+
+# A motorcycle set unlike `sport` and `paper`: a long rear (b > a), a light front wheel,
+# a soft fork, a hard rear, unequal tyres, and tyre damping at the rear only.
+BIKE = dict(m_s=310.0, I_y=92.0, m_uf=11.0, m_ur=27.0, a=0.58, b=0.91, k_sf=14500.0,
+            k_sr=41000.0, c_sf=650.0, c_sr=3900.0, k_tf=120000.0, k_tr=260000.0, c_tf=0.0,
+            c_tr=210.0)
+# A half car with a long front (a > b), a stiff rear and light damping.
+HALF = dict(m_s=1450.0, I_y=2350.0, a=1.62, b=1.08, k_f=36000.0, k_r=52000.0, c_f=1900.0,
+            c_r=1300.0)
+
+
+def params_file(tmp_path_factory, model, name, values):
+    path = tmp_path_factory.mktemp("heldout") / f"{name}.toml"
+    body = "\n".join(f"{k} = {v!r}" for k, v in values.items())
+    path.write_text(f'model = "{model}"\nname = "{name}"\n{body}\n', encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def bike_file(tmp_path_factory):
+    return params_file(tmp_path_factory, "motorcycle", "odd_bike", BIKE)
+
+
+@pytest.fixture(scope="module")
+def half_file(tmp_path_factory):
+    return params_file(tmp_path_factory, "half_car", "odd_half", HALF)
+
+
+def bike_matrices(v):
+    """Lagrangian of the 4-DOF bike, q = (z_s, theta, z_uf, z_ur), small pitch:
+    V = k_sf (z_s + a th - z_uf)^2/2 + k_sr (z_s - b th - z_ur)^2/2
+        + k_tf (z_uf - r_f)^2/2 + k_tr (z_ur - r_r)^2/2, D alike with the c's.
+    K = sum k d d^T over the deflection gradients d; road maps k_t, c_t on the wheels."""
+    a, b = v["a"], v["b"]
+    grads = [np.array([1, a, -1, 0.0]), np.array([1, -b, 0, -1.0]),
+             np.array([0, 0, 1, 0.0]), np.array([0, 0, 0, 1.0])]
+    ks = [v["k_sf"], v["k_sr"], v["k_tf"], v["k_tr"]]
+    cs = [v["c_sf"], v["c_sr"], v["c_tf"], v["c_tr"]]
+    K = sum(k * np.outer(d, d) for k, d in zip(ks, grads))
+    C = sum(c * np.outer(d, d) for c, d in zip(cs, grads))
+    M = np.diag([v["m_s"], v["I_y"], v["m_uf"], v["m_ur"]])
+    Er = np.array([[0, 0], [0, 0], [v["k_tf"], 0], [0, v["k_tr"]]])
+    Ev = np.array([[0, 0], [0, 0], [v["c_tf"], 0], [0, v["c_tr"]]])
+    return M, C, K, Er, Ev
+
+
+def half_matrices(v):
+    """Bounce-pitch body straight on its ride rates: V = k_f (z_s + a th - r_f)^2/2
+    + k_r (z_s - b th - r_r)^2/2, D alike."""
+    a, b = v["a"], v["b"]
+    df, dr = np.array([1, a]), np.array([1, -b])
+    K = v["k_f"] * np.outer(df, df) + v["k_r"] * np.outer(dr, dr)
+    C = v["c_f"] * np.outer(df, df) + v["c_r"] * np.outer(dr, dr)
+    M = np.diag([v["m_s"], v["I_y"]])
+    Er = np.column_stack([v["k_f"] * df, v["k_r"] * dr])
+    Ev = np.column_stack([v["c_f"] * df, v["c_r"] * dr])
+    return M, C, K, Er, Ev
+
+
+def bike_response(v, f, speed):
+    """Single-road responses: the rear input is the front one delayed by (a + b)/V."""
+    M, C, K, Er, Ev = bike_matrices(v)
+    w = 2 * np.pi * f
+    delay = np.exp(-1j * w * (v["a"] + v["b"]) / speed)
+    Z = complex_solve(M, C, K, (Er[None, :, 0] + 1j * w[:, None] * Ev[None, :, 0])
+                      + (Er[None, :, 1] + 1j * w[:, None] * Ev[None, :, 1]) * delay[:, None], w)
+    zs, th, zuf, zur = Z.T
+    return {"acc_s": -(w**2) * zs, "theta": th, "acc_theta": -(w**2) * th,
+            "travel_front": zs + v["a"] * th - zuf, "travel_rear": zs - v["b"] * th - zur,
+            "tire_force_front": v["k_tf"] * (1 - zuf),
+            "tire_force_rear": (v["k_tr"] + 1j * w * v["c_tr"]) * (delay - zur)}
+
+
+def half_response(v, f, speed):
+    M, C, K, Er, Ev = half_matrices(v)
+    w = 2 * np.pi * f
+    delay = np.exp(-1j * w * (v["a"] + v["b"]) / speed)
+    F = (Er[None, :, 0] + 1j * w[:, None] * Ev[None, :, 0]) \
+        + (Er[None, :, 1] + 1j * w[:, None] * Ev[None, :, 1]) * delay[:, None]
+    zs, th = complex_solve(M, C, K, F, w).T
+    return {"acc_s": -(w**2) * zs, "theta": th, "acc_theta": -(w**2) * th,
+            "travel_front": zs + v["a"] * th - 1, "travel_rear": zs - v["b"] * th - delay}
+
+
+@pytest.mark.parametrize("model, values, matrices", [
+    ("motorcycle", BIKE, bike_matrices), ("half_car", HALF, half_matrices)])
+def test_two_axle_modes_and_matrices(model, values, matrices, bike_file, half_file):
+    path = bike_file if model == "motorcycle" else half_file
+    M, C, K, Er, Ev = matrices(values)
+    num = get_model(model).numeric(str(path))
+    for ours, theirs in ((M, num.M), (C, num.C), (K, num.K), (Er, num.E_road),
+                         (Ev, num.E_road_vel)):
+        # sums of products of the given decimals: round-off only
+        assert np.allclose(theirs, ours, rtol=1e-12, atol=1e-9 * np.abs(ours).max())
+    check_modes(modal_analysis(model, str(path)), M, C, K)
+
+
+def test_two_axle_statics(bike_file, half_file):
+    v = BIKE
+    wb = v["a"] + v["b"]
+    # Moments about each axle: the body's weight splits b : a; the wheels add their own.
+    ours = {"K4": v["m_s"] * G * v["b"] / wb, "K3": v["m_s"] * G * v["a"] / wb}
+    ours.update(K1=ours["K4"] + v["m_uf"] * G, K2=ours["K3"] + v["m_ur"] * G)
+    statics = get_model("motorcycle").static_loads(str(bike_file))
+    for edge, force in ours.items():
+        assert statics["forces"][edge] == pytest.approx(force, rel=1e-12)
+    sag = {"K4": ours["K4"] / v["k_sf"], "K3": ours["K3"] / v["k_sr"],
+           "K1": ours["K1"] / v["k_tf"], "K2": ours["K2"] / v["k_tr"]}
+    for edge, s in sag.items():
+        assert statics["sag"][edge] == pytest.approx(s, rel=1e-12)
+    h = HALF
+    half = get_model("half_car").static_loads(str(half_file))["forces"]
+    assert half["K_f"] == pytest.approx(h["m_s"] * G * h["b"] / (h["a"] + h["b"]), rel=1e-12)
+    assert half["K_r"] == pytest.approx(h["m_s"] * G * h["a"] / (h["a"] + h["b"]), rel=1e-12)
+
+
+def test_bike_single_road_frequency_response(bike_file):
+    V = 13.0
+    f = np.logspace(-1, 2, 400)
+    ours = bike_response(BIKE, f, V)
+    fr = frequency_response("motorcycle", str(bike_file), freq_hz=f, inputs=["road"],
+                            speed=V, outputs=list(ours))
+    for name, h in ours.items():
+        # complex values, exact delay: 1e-9 relative (a 4x4 solve's round-off, with
+        # atol for the pitch's exact zeros of the front+rear sum)
+        assert np.allclose(fr.get(name, "road"), h, rtol=1e-9,
+                           atol=1e-12 * np.abs(h).max()), name
+
+
+def test_half_car_cli_bode_with_speed(half_file, capsys):
+    V = 9.0
+    assert main(["bode", "--model", "half_car", "--params", str(half_file), "--speed",
+                 str(V), "--outputs", "acc_s", "theta", "travel_rear", "--fmin", "0.2",
+                 "--fmax", "30", "--points", "60", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["wheelbase_delay_s"] == pytest.approx((HALF["a"] + HALF["b"]) / V, rel=1e-12)
+    ours = half_response(HALF, np.array(data["freq_hz"]), V)
+    for name in ("acc_s", "theta", "travel_rear"):
+        assert np.allclose(data["magnitude"][name]["road"], np.abs(ours[name]), rtol=1e-9,
+                           atol=1e-12 * np.abs(ours[name]).max()), name
+
+
+# The delayed rear wheel makes the PSD ripple with period V/(a+b) in f (1.5-20 Hz here):
+# this grid keeps >= 8 points per ripple up to 1e4 Hz, beyond which every integrand here is
+# below 1e-8 of its peak (the accelerations fall like f^-2 above the wheel hops, the tyre
+# force without tyre damping like k_t^2 G ~ f^-2: its tail beyond 1e4 Hz is
+# k_t^2 Gd n0^2 V / 1e4 ~ 1e-6 of its variance).
+DGRID = np.logspace(-4, 4, 100_001)
+
+
+@pytest.mark.parametrize("road_class, gd, speed", [("D", 1024e-6, 27.0), ("B", 64e-6, 6.0)])
+def test_bike_ride_on_iso_road(bike_file, road_class, gd, speed):
+    v = BIKE
+    H = bike_response(v, DGRID, speed)
+    road = iso8608_psd(DGRID, speed, gd)
+    outputs = ["acc_s", "acc_theta", "travel_front", "travel_rear", "tire_force_front"]
+    ride = ride_response("motorcycle", str(bike_file), road_class=road_class, speed=speed,
+                         outputs=outputs)
+    assert ride.gd_n0 == pytest.approx(gd, rel=1e-12)   # the class's geometric mean
+    # 0.5 %: the grid's quadrature and motovert's tail model (< 1 % of the tyre load's
+    # variance lies beyond 500 Hz: 0.25 % of its RMS even if that tail were ignored).
+    for name in outputs:
+        ours = rms_from_psd(DGRID, np.abs(H[name])**2 * road)
+        assert ride.rms[name] == pytest.approx(ours, rel=5e-3), name
+    a_wk = rms_from_psd(DGRID, (wk_weighting(DGRID) * np.abs(H["acc_s"]))**2 * road)
+    a_we = rms_from_psd(DGRID, (wk_weighting(DGRID, "We") * np.abs(H["acc_theta"]))**2 * road)
+    assert ride.weighted_acc_wk == pytest.approx(a_wk, rel=5e-3)
+    assert ride.weighted_acc_we == pytest.approx(a_we, rel=5e-3)
+    # ISO 2631-1 8.2.3 / Table 1: pitch on the seat counts with k_ry = 0.4 m/rad
+    assert ride.weighted_acc_total == pytest.approx(math.hypot(a_wk, 0.4 * a_we), rel=5e-3)
+    static_front = v["m_s"] * G * v["b"] / (v["a"] + v["b"]) + v["m_uf"] * G
+    sigma = rms_from_psd(DGRID, np.abs(H["tire_force_front"])**2 * road)
+    assert ride.tire_load_ratio["front"] == pytest.approx(sigma / static_front, rel=5e-3)
+    assert ride.lift_off_probability["front"] == pytest.approx(
+        0.5 * math.erfc(static_front / (math.sqrt(2) * sigma)), rel=5e-2)
+
+
+def test_half_car_ride_cli_json(half_file, capsys):
+    V, gd = 31.0, 2.2e-4
+    assert main(["ride", "--model", "half_car", "--params", str(half_file), "--gd-n0",
+                 str(gd), "--speed", str(V), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    H = half_response(HALF, DGRID, V)
+    road = iso8608_psd(DGRID, V, gd)
+    for name in ("travel_front", "travel_rear"):
+        # the travels converge (the body stands still above its modes: travel -> -r)
+        ours = rms_from_psd(DGRID, np.abs(H[name])**2 * road)
+        assert data["rms"][name] == pytest.approx(ours, rel=5e-3), name
+    # No unsprung masses: the dampers pass the road velocity to the body, whose
+    # accelerations then tend to (c/m) s r: |H|^2 G -> constant, no finite RMS.  motovert
+    # must say so and report the band 0.05-500 Hz only.
+    band = (DGRID >= 0.05) & (DGRID <= 500.0)
+    for name in ("acc_s", "acc_theta"):
+        assert name in data["band_limited"]
+        ours = rms_from_psd(DGRID[band], (np.abs(H[name])**2 * road)[band])
+        assert data["rms"][name] == pytest.approx(ours, rel=5e-3), name
