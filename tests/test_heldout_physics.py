@@ -121,7 +121,7 @@ edges = [
   {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
   {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
   {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = "z_u"},
-  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s", preload = "F_s"},
+  {name="K_s", type="spring_damper", tail="U", head="S", k="k_s", c="c_s", preload="F_s"},
   {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", c = "c_t", preload = "F_t"},
   {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "-m_s*g"},
   {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
@@ -311,8 +311,8 @@ def bike_matrices(v):
              np.array([0, 0, 1, 0.0]), np.array([0, 0, 0, 1.0])]
     ks = [v["k_sf"], v["k_sr"], v["k_tf"], v["k_tr"]]
     cs = [v["c_sf"], v["c_sr"], v["c_tf"], v["c_tr"]]
-    K = sum(k * np.outer(d, d) for k, d in zip(ks, grads))
-    C = sum(c * np.outer(d, d) for c, d in zip(cs, grads))
+    K = sum(k * np.outer(d, d) for k, d in zip(ks, grads, strict=True))
+    C = sum(c * np.outer(d, d) for c, d in zip(cs, grads, strict=True))
     M = np.diag([v["m_s"], v["I_y"], v["m_uf"], v["m_ur"]])
     Er = np.array([[0, 0], [0, 0], [v["k_tf"], 0], [0, v["k_tr"]]])
     Ev = np.array([[0, 0], [0, 0], [v["c_tf"], 0], [0, v["c_tr"]]])
@@ -469,3 +469,231 @@ def test_half_car_ride_cli_json(half_file, capsys):
         assert name in data["band_limited"]
         ours = rms_from_psd(DGRID[band], (np.abs(H[name])**2 * road)[band])
         assert data["rms"][name] == pytest.approx(ours, rel=5e-3), name
+
+
+# ------------------------------------------ 3. time histories, with a tyre that lifts off
+
+def integrate_piecewise(rhs, x0, breaks, t_out, events=()):
+    """solve_ivp from one break (a road kink, a contact change) to the next, so no step
+    straddles a discontinuity of the right-hand side's derivative; tight tolerances."""
+    t0, x, ts, xs = breaks[0], np.asarray(x0, float), [], []
+    for t1 in breaks[1:]:
+        while t0 < t1:
+            sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=1e-11, atol=1e-13,
+                            dense_output=True, events=list(events))
+            last = sol.t[-1] + (1e-12 if sol.t[-1] == breaks[-1] else 0.0)
+            inside = t_out[(t_out >= t0) & (t_out <= last)]
+            ts.append(inside)
+            xs.append(sol.sol(inside).T if inside.size else np.zeros((0, len(x))))
+            t0, x = sol.t[-1], sol.y[:, -1]
+            if sol.status == 1:           # a contact event: restart just past it
+                t0 = np.nextafter(t0, np.inf)
+    t, idx = np.unique(np.concatenate(ts), return_index=True)
+    return t, np.concatenate(xs)[idx]
+
+
+# A heavy-wheeled quarter car (built-in model, changed set) thrown off a tall short bump.
+QC_LIFT = dict(m_s=165.0, m_u=48.0, k_s=31000.0, c_s=900.0, k_t=140000.0, c_t=0.0)
+
+
+@pytest.fixture(scope="module")
+def lift_file(tmp_path_factory):
+    return params_file(tmp_path_factory, "quarter_car", "jumpy", QC_LIFT)
+
+
+def quarter_car_unilateral(v, road, speed):
+    """Deviations from the static equilibrium; the total tyre force is
+    F_t0 + k_t (r - z_u), clipped at 0 (the tyre cannot pull), F_t0 = (m_s + m_u) g."""
+    F0 = (v["m_s"] + v["m_u"]) * G
+
+    def tyre(t, zu):
+        return max(F0 + v["k_t"] * (road(speed * t) - zu), 0.0) - F0
+
+    def rhs(t, x):
+        zs, zu, vs, vu = x
+        fs = v["k_s"] * (zs - zu) + v["c_s"] * (vs - vu)
+        return [vs, vu, -fs / v["m_s"], (fs + tyre(t, zu)) / v["m_u"]]
+
+    contact = lambda t, x: F0 + v["k_t"] * (road(speed * t) - x[1])   # noqa: E731
+    return rhs, tyre, contact
+
+
+def test_quarter_car_bump_with_lift_off(lift_file):
+    v, V, T = QC_LIFT, 14.0, 0.8
+    bump = CosineBump(0.09, length=0.35, x0=0.7)
+    road = lambda x: float(bump.height(x))                          # noqa: E731
+    rhs, tyre, contact = quarter_car_unilateral(v, road, V)
+    t_out = np.arange(0.0, T + 1e-12, 1e-3)
+    breaks = [0.0, 0.7 / V, (0.7 + 0.35) / V, T]
+    t, x = integrate_piecewise(rhs, [0, 0, 0, 0], breaks, t_out, events=[contact])
+    ours_tyre = np.array([tyre(ti, zu) for ti, zu in zip(t, x[:, 1], strict=True)])
+    F0 = (v["m_s"] + v["m_u"]) * G
+    assert ours_tyre.min() == pytest.approx(-F0)             # the wheel really flies
+    ours = {"z_s": x[:, 0], "z_u": x[:, 1], "travel": x[:, 0] - x[:, 1],
+            "tire_force": ours_tyre}
+    # Two integrators of the same equations: at motovert's default tolerances (rtol 1e-6)
+    # the global error through the flight and the landing reaches ~4e-5 of each signal's
+    # range (measured: 2.3e-6 m on z_s); tightened to rtol 1e-9 it falls to ~5e-8, which
+    # shows the equations are the same, not merely close.
+    for options, tol in (({}, 1e-4), ({"rtol": 1e-9, "atol": 1e-12}, 1e-6)):
+        res = simulate("quarter_car", str(lift_file), road=bump, speed=V, duration=T,
+                       dt=1e-3, nonlinear=True, **options)
+        assert np.allclose(res.t, t, atol=1e-12)
+        for name, ref in ours.items():
+            assert np.max(np.abs(res[name] - ref)) < tol * np.ptp(ref), (name, options)
+    # The flight: where the clipped force is zero, from our solution's events.
+    off = np.flatnonzero(ours_tyre <= -F0 + 1e-9)
+    assert len(res.lift_off) == 1
+    flight = res.lift_off[0]
+    # our output grid is 1 ms: the true start and end lie within one step of the first and
+    # last zero-load samples
+    assert t[off[0]] - 1e-3 <= flight["start"] <= t[off[0]] + 1e-9
+    assert t[off[-1]] - 1e-9 <= flight["end"] <= t[off[-1]] + 1e-3
+    assert flight["landed"]
+
+
+# -------------------------------------------- 4. a three-mass chain: seat, body, wheel
+
+# The seat and the suspension are separate spring and damper edges here (not one
+# spring_damper), the rider is heavy against the body, the tyre undamped.
+CHAIN_GRAPH = '''
+name = "seat_chain"
+ground = "Q"
+nodes = ["R", "B", "W", "P"]
+body = "M_b"
+edges = [
+  {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
+  {name = "M_r", type = "mass", tail = "Q", head = "R", m = "m_r", coordinate = "z_r"},
+  {name = "M_b", type = "mass", tail = "Q", head = "B", m = "m_b", coordinate = "z_b"},
+  {name = "M_w", type = "mass", tail = "Q", head = "W", m = "m_w", coordinate = "z_w"},
+  {name = "K_c", type = "spring", tail = "B", head = "R", k = "k_c", preload = "F_c"},
+  {name = "C_c", type = "damper", tail = "B", head = "R", c = "c_c"},
+  {name = "K_s", type = "spring", tail = "W", head = "B", k = "k_s", preload = "F_s"},
+  {name = "C_s", type = "damper", tail = "W", head = "B", c = "c_s"},
+  {name = "K_t", type = "tire", tail = "P", head = "W", k = "k_t", preload = "F_t"},
+  {name = "G_r", type = "force_driver", tail = "Q", head = "R", value = "-m_r*g"},
+  {name = "G_b", type = "force_driver", tail = "Q", head = "B", value = "-m_b*g"},
+  {name = "G_w", type = "force_driver", tail = "Q", head = "W", value = "-m_w*g"},
+]
+coordinate_order = ["z_r", "z_b", "z_w"]
+
+[sets.heavy_rider]
+m_r = 105.0
+m_b = 88.0
+m_w = 31.0
+k_c = 52000.0
+c_c = 700.0
+k_s = 27000.0
+c_s = 2300.0
+k_t = 215000.0
+
+[outputs.acc_r]
+expr = "z_r_ddot"
+unit = "m/s^2"
+description = "rider vertical acceleration"
+'''
+CHAIN = dict(m_r=105.0, m_b=88.0, m_w=31.0, k_c=52000.0, c_c=700.0, k_s=27000.0, c_s=2300.0,
+             k_t=215000.0)
+
+
+@pytest.fixture(scope="module")
+def chain_model(tmp_path_factory):
+    path = tmp_path_factory.mktemp("heldout") / "seat_chain.toml"
+    path.write_text(CHAIN_GRAPH, encoding="utf-8")
+    return path, load_model(path)
+
+
+def chain_matrices(v):
+    """q = (z_r, z_b, z_w): V = k_c (z_r - z_b)^2/2 + k_s (z_b - z_w)^2/2 + k_t (z_w - r)^2/2,
+    D = c_c (z_r' - z_b')^2/2 + c_s (z_b' - z_w')^2/2."""
+    M = np.diag([v["m_r"], v["m_b"], v["m_w"]])
+    K = np.array([[v["k_c"], -v["k_c"], 0], [-v["k_c"], v["k_c"] + v["k_s"], -v["k_s"]],
+                  [0, -v["k_s"], v["k_s"] + v["k_t"]]])
+    C = np.array([[v["c_c"], -v["c_c"], 0], [-v["c_c"], v["c_c"] + v["c_s"], -v["c_s"]],
+                  [0, -v["c_s"], v["c_s"]]])
+    return M, C, K, np.array([0, 0, v["k_t"]])
+
+
+def test_chain_modes_statics_and_response(chain_model):
+    _, model = chain_model
+    v = CHAIN
+    M, C, K, er = chain_matrices(v)
+    assert model.coordinates == ["z_r", "z_b", "z_w"]
+    num = model.numeric("heavy_rider")
+    assert np.allclose(num.K, K, rtol=1e-12) and np.allclose(num.C, C, rtol=1e-12)
+    check_modes(modal_analysis(model, "heavy_rider"), M, C, K)
+    # Statics: each spring carries everything above it.
+    forces = model.static_loads("heavy_rider")["forces"]
+    assert forces["K_c"] == pytest.approx(v["m_r"] * G, rel=1e-12)
+    assert forces["K_s"] == pytest.approx((v["m_r"] + v["m_b"]) * G, rel=1e-12)
+    assert forces["K_t"] == pytest.approx((v["m_r"] + v["m_b"] + v["m_w"]) * G, rel=1e-12)
+    assert abs(forces["C_c"]) < 1e-9 and abs(forces["C_s"]) < 1e-9   # dampers: no preload
+    f = np.logspace(-1, 2, 200)
+    w = 2 * np.pi * f
+    Z = complex_solve(M, C, K, np.broadcast_to(er, (f.size, 3)).astype(complex), w)
+    fr = frequency_response(model, "heavy_rider", freq_hz=f, inputs=["road"],
+                            outputs=["acc_r", "acc_s", "tire_force"])
+    assert np.allclose(fr.get("acc_r", "road"), -(w**2) * Z[:, 0], rtol=1e-9)
+    assert np.allclose(fr.get("acc_s", "road"), -(w**2) * Z[:, 1], rtol=1e-9)
+    assert np.allclose(fr.get("tire_force", "road"), v["k_t"] * (1 - Z[:, 2]), rtol=1e-9)
+
+
+def test_chain_ride_at_the_rider(chain_model, capsys):
+    path, _ = chain_model
+    v, V = CHAIN, 22.0
+    M, C, K, er = chain_matrices(v)
+    w = 2 * np.pi * FGRID
+    Z = complex_solve(M, C, K, np.broadcast_to(er, (FGRID.size, 3)).astype(complex), w)
+    road = iso8608_psd(FGRID, V, 4096e-6)                 # class E, its geometric mean
+    assert main(["ride", "--model", str(path), "--road-class", "E", "--speed", str(V),
+                 "--comfort-output", "acc_r", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    acc_r = np.abs(w**2 * Z[:, 0])**2 * road
+    tyre = np.abs(v["k_t"] * (1 - Z[:, 2]))**2 * road
+    # 0.5 %: quadrature and tails, as for the quarter car (every output converges here)
+    assert data["rms"]["acc_r"] == pytest.approx(rms_from_psd(FGRID, acc_r), rel=5e-3)
+    assert data["rms"]["tire_force"] == pytest.approx(rms_from_psd(FGRID, tyre), rel=5e-3)
+    assert data["weighted_acc_wk"] == pytest.approx(
+        rms_from_psd(FGRID, wk_weighting(FGRID)**2 * acc_r), rel=5e-3)
+    static = (v["m_r"] + v["m_b"] + v["m_w"]) * G
+    ratio = next(iter(data["tire_load_ratio"].values()))
+    assert ratio == pytest.approx(rms_from_psd(FGRID, tyre) / static, rel=5e-3)
+
+
+def test_chain_step_linear_and_unilateral(chain_model):
+    """A smoothed 6 cm step up at 12 m/s: linear, then with the unilateral tyre (a
+    bilateral tyre would pull; the wheel is thrown up and flies)."""
+    path, model = chain_model
+    v, V, T = CHAIN, 12.0, 0.7
+    M, C, K, er = chain_matrices(v)
+    step = Step(0.06, x0=0.3, rise_length=0.08)
+    road = lambda x: float(step.height(x))                           # noqa: E731
+    F0 = (v["m_r"] + v["m_b"] + v["m_w"]) * G
+    Minv = np.linalg.inv(M)
+    for unilateral in (False, True):
+        def rhs(t, x, unilateral=unilateral):
+            q, qd = x[:3], x[3:]
+            tyre = v["k_t"] * (road(V * t) - q[2])
+            if unilateral:
+                tyre = max(F0 + tyre, 0.0) - F0
+            # the tyre's linear part k_t (r - z_w) is inside K q and er r: remove it
+            f = -(K @ q) - C @ qd + er * road(V * t) + np.array([0, 0, 1.0]) * (
+                tyre - v["k_t"] * (road(V * t) - q[2]))
+            return np.concatenate([qd, Minv @ f])
+
+        contact = lambda t, x: F0 + v["k_t"] * (road(V * t) - x[2])   # noqa: E731
+        # linear: motovert samples the road at dt and holds it linearly in between (an
+        # exact discretisation otherwise), an error ~ dt^2 on a 6.7 ms rise: measured
+        # 3.3e-4 of the wheel's range at 1 ms, 3.4e-6 at 0.1 ms; at 0.2 ms we allow 5e-5.
+        # nonlinear at rtol 1e-9: the integrators agree to 1e-6 of each range.
+        dt, tol, options = ((1e-3, 1e-6, {"rtol": 1e-9, "atol": 1e-12}) if unilateral
+                            else (2e-4, 5e-5, {}))
+        res = simulate(model, "heavy_rider", road=step, speed=V, duration=T, dt=dt,
+                       nonlinear=unilateral, **options)
+        t, x = integrate_piecewise(rhs, np.zeros(6), [0.0, 0.3 / V, 0.38 / V, T], res.t,
+                                   events=[contact] if unilateral else [])
+        assert np.array_equal(t, res.t)
+        for name, ref in (("z_r", x[:, 0]), ("z_b", x[:, 1]), ("z_w", x[:, 2])):
+            assert np.max(np.abs(res[name] - ref)) < tol * np.ptp(ref), (name, unilateral)
+        if unilateral:
+            assert res.lift_off and res.lift_off[0]["landed"]
