@@ -14,6 +14,7 @@ seat-body-wheel chain, a half car with unequal axle distances, a motorcycle with
 changed set, and an in-plane motorcycle with a changed geometry.
 """
 
+import functools
 import json
 import math
 
@@ -697,3 +698,144 @@ def test_chain_step_linear_and_unilateral(chain_model):
             assert np.max(np.abs(res[name] - ref)) < tol * np.ptp(ref), (name, unilateral)
         if unilateral:
             assert res.lift_off and res.lift_off[0]["landed"]
+
+
+# ------------------------------------ 5. the in-plane motorcycle with a changed geometry
+
+# Every length and mass changed from `sport`: a longer, steeper-raked bike with a higher
+# pivot, a shock eye closer to the pivot (a larger motion-ratio lever), heavier wheels.
+INPLANE = dict(m_s=262.0, I_y=71.0, x_G=0.655, z_G=0.585, R_r=0.322, R_f=0.308, p=1.482,
+               epsilon=math.radians(27.5), m_uf=19.5, k_sf=21500.0, c_sf=1450.0, x_P=0.515,
+               z_P=0.452, m_sa=11.0, I_sa=0.42, m_ur=21.0, x_A=0.335, z_A=0.705, d_B=0.215,
+               k_sr=96000.0, c_sr=8200.0, k_tf=176000.0, c_tf=60.0, k_tr=207000.0, c_tr=95.0)
+
+
+def inplane_lagrangian(v):
+    """Our own planar Lagrangian of the side-view bike in minimal coordinates
+    x = (z, th, s, be): frame heave and pitch about its CG (its forward position held),
+    fork extension s down the frame-fixed axis d = (sin eps, -cos eps) through the axle,
+    swingarm rotation be relative to the frame about the pivot.  Returns the numeric
+    M, C, K (about the static pose), the preloads solved from the statics and the map from
+    (z, th, s, be) to motovert's (z_s, theta, z_uf, z_ur) to first order."""
+    import sympy as sp
+
+    z, th, s, be = xs = sp.symbols("z th s be")
+    c_, s_ = sp.cos, sp.sin
+
+    def rot(a, r):
+        return sp.Matrix([c_(a) * r[0] - s_(a) * r[1], s_(a) * r[0] + c_(a) * r[1]])
+
+    G0 = sp.Matrix([v["x_G"], v["z_G"]])
+    cg = G0 + sp.Matrix([0, z])
+
+    def frame_point(x0, z0):
+        return cg + rot(th, sp.Matrix([x0, z0]) - G0)
+
+    eps = v["epsilon"]
+    d = sp.Matrix([math.sin(eps), -math.cos(eps)])
+    axle_f = cg + rot(th, sp.Matrix([v["p"], v["R_f"]]) - G0 + s * d)
+    pivot = frame_point(v["x_P"], v["z_P"])
+    arm = sp.Matrix([-v["x_P"], v["R_r"] - v["z_P"]])        # pivot -> rear axle, static
+    axle_r = pivot + rot(th + be, arm)
+    arm_cg = pivot + rot(th + be, arm / 2)
+    eye_b = pivot + rot(th + be, arm * (v["d_B"] / math.hypot(*arm)))
+    eye_a = frame_point(v["x_A"], v["z_A"])
+    shock = sp.sqrt(((eye_a - eye_b).T * (eye_a - eye_b))[0])
+    shock0 = float(shock.subs({x: 0 for x in xs}))
+    # element extensions from the static pose (fork: along its axis; tyres: vertical)
+    ext = [s, shock - shock0, axle_f[1] - v["R_f"], axle_r[1] - v["R_r"]]
+    ks = [v["k_sf"], v["k_sr"], v["k_tf"], v["k_tr"]]
+    cs = [v["c_sf"], v["c_sr"], v["c_tf"], v["c_tr"]]
+    weights = G * (v["m_s"] * cg[1] + v["m_uf"] * axle_f[1] + v["m_sa"] * arm_cg[1]
+                   + v["m_ur"] * axle_r[1])
+    at0 = {x: 0 for x in xs}
+    # statics: dV/dx = 0 at x = 0 with V = weights + sum(k e^2/2 - F e) fixes the preloads
+    grad = lambda e: [float(sp.diff(e, x).subs(at0)) for x in xs]       # noqa: E731
+    Jext = np.array([grad(e) for e in ext])                             # (4 elems, 4 x)
+    F = np.linalg.solve(Jext.T, np.array(grad(weights)))
+    V = weights + sum(k * e**2 / 2 - f * e for k, f, e in zip(ks, F, ext, strict=True))
+    K = np.array([[float(sp.diff(V, a, b).subs(at0)) for b in xs] for a in xs])
+    C = sum(c * np.outer(j, j) for c, j in zip(cs, Jext, strict=True))
+    # kinetic energy: point masses' velocities J x', rotations th' and th' + be'
+    M = np.zeros((4, 4))
+    for m, point in ((v["m_s"], cg), (v["m_uf"], axle_f), (v["m_sa"], arm_cg),
+                     (v["m_ur"], axle_r)):
+        J = np.array([grad(point[0]), grad(point[1])])
+        M += m * J.T @ J
+    M[1, 1] += v["I_y"]
+    spin = np.array([0, 1, 0, 1.0])
+    M += v["I_sa"] * np.outer(spin, spin)
+    # motovert's coordinates (z_s, theta, z_uf, z_ur) = (z, th, axle heights) to first order
+    T = np.array([[1, 0, 0, 0], [0, 1, 0, 0.0], Jext[2], Jext[3]])
+    return M, C, K, dict(zip(["K4", "K3", "K1", "K2"], F, strict=True)), T, Jext
+
+
+@functools.cache
+def inplane_reference():
+    """Our Lagrangian of INPLANE, derived once (sympy: a few seconds)."""
+    return inplane_lagrangian(INPLANE)
+
+
+@pytest.fixture(scope="module")
+def inplane_file(tmp_path_factory):
+    return params_file(tmp_path_factory, "motorcycle_inplane", "raked", INPLANE)
+
+
+def test_inplane_statics_and_small_oscillations(inplane_file):
+    model = get_model("motorcycle_inplane")
+    M, C, K, preloads, T, _ = inplane_reference()
+    num = model.numeric(str(inplane_file))
+    # The preloads: the same four linear equations of the statics solved both ways, 1e-9.
+    for edge, force in preloads.items():
+        assert float(num.static_forces[edge]) == pytest.approx(force, rel=1e-9), edge
+    # The vertical tyre loads sum to the total weight (a check of our own statics too).
+    total = G * sum(INPLANE[k] for k in ("m_s", "m_uf", "m_sa", "m_ur"))
+    assert preloads["K1"] + preloads["K2"] == pytest.approx(total, rel=1e-12)
+    # Our matrices in motovert's coordinates: x = T^-1 q, so M_q = T^-T M T^-1 etc. (the
+    # map's second-order terms meet a zero gradient at the equilibrium).  1e-8 relative to
+    # each matrix's largest entry: sympy's exact derivatives against motovert's, both in
+    # double precision.
+    Ti = np.linalg.inv(T)
+    for ours, theirs in ((M, num.M), (C, num.C), (K, num.K)):
+        ours_q = Ti.T @ ours @ Ti
+        assert np.allclose(theirs, ours_q, rtol=0, atol=1e-8 * np.abs(ours_q).max())
+    # Coordinate-free: the undamped frequencies and the damped eigenvalues.
+    check_modes(modal_analysis(model, str(inplane_file)), M, C, K)
+
+
+def inplane_response(v, f, speed):
+    """Single-road responses of our in-plane Lagrangian: each vertical tyre pushes with
+    (k_t + j w c_t)(r - axle height) along its extension's gradient; rear delayed by p/V."""
+    M, C, K, _, _, Jext = inplane_reference()
+    w = 2 * np.pi * f
+    delay = np.exp(-1j * w * v["p"] / speed)
+    tf = v["k_tf"] + 1j * w * v["c_tf"]
+    tr = (v["k_tr"] + 1j * w * v["c_tr"]) * delay
+    F = tf[:, None] * Jext[2][None] + tr[:, None] * Jext[3][None]
+    X = complex_solve(M, C, K, F, w)
+    return {"acc_s": -(w**2) * X[:, 0], "theta": X[:, 1], "travel_front": X[:, 2],
+            "travel_rear": X @ Jext[1], "tire_force_front": v["k_tf"] * (1 - X @ Jext[2]),
+            "tire_force_rear": v["k_tr"] * (delay - X @ Jext[3])}
+
+
+def test_inplane_single_road_response_and_ride(inplane_file):
+    V = 24.0
+    f = np.logspace(-1, 2, 300)
+    ours = inplane_response(INPLANE, f, V)
+    fr = frequency_response("motorcycle_inplane", str(inplane_file), freq_hz=f,
+                            inputs=["road"], speed=V,
+                            outputs=["acc_s", "theta", "travel_front", "travel_rear"])
+    for name in ("acc_s", "theta", "travel_front", "travel_rear"):
+        # complex, exact delay; the matrices agree to 1e-8 (see above): 1e-7 here
+        assert np.allclose(fr.get(name, "road"), ours[name], rtol=1e-7,
+                           atol=1e-9 * np.abs(ours[name]).max()), name
+    H = inplane_response(INPLANE, DGRID, V)
+    road = iso8608_psd(DGRID, V, 256e-6)
+    ride = ride_response("motorcycle_inplane", str(inplane_file), road_class="C", speed=V,
+                         outputs=["acc_s", "travel_front", "travel_rear"])
+    # 0.5 %: quadrature and tails, as for the vertical bike
+    for name in ("acc_s", "travel_front", "travel_rear"):
+        assert ride.rms[name] == pytest.approx(
+            rms_from_psd(DGRID, np.abs(H[name])**2 * road), rel=5e-3), name
+    assert ride.weighted_acc_wk == pytest.approx(
+        rms_from_psd(DGRID, (wk_weighting(DGRID) * np.abs(H["acc_s"]))**2 * road), rel=5e-3)
