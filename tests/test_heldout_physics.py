@@ -273,6 +273,33 @@ def test_quarter_car_file_ride_on_iso_road(qc_model):
     assert ride.weighted_acc_wk == pytest.approx(a_w, rel=5e-3)
 
 
+def test_damped_tyre_force_has_no_finite_rms(qc_model):
+    """With tyre damping the tyre force tends to c_t r' at high frequency: |H|^2 G(f) tends
+    to the constant c_t^2 (2 pi)^2 Gd(n0) n0^2 V, so its RMS on an ISO road diverges.  Here
+    the crossover k_t/c_t = 955 Hz lies above the 500 Hz band, where the slope of the
+    integrand still looks convergent (-1.57): motovert used to extrapolate that slope into a
+    finite tail (1364 N, not flagged).  It must flag the output and report the band only,
+    in ride_response and in ride_batch alike."""
+    from motovert.analysis.ride_batch import ride_batch
+
+    _, model = qc_model
+    V, gd = 17.0, 3.7e-5
+    band = (FGRID >= 0.05) & (FGRID <= 500.0)
+    H = quarter_car_response(QC, FGRID[band])
+    ours = rms_from_psd(FGRID[band], np.abs(H["tire_force"])**2
+                        * iso8608_psd(FGRID[band], V, gd))
+    ride = ride_response(model, "light", gd_n0=gd, speed=V, outputs=["acc_s", "tire_force"])
+    assert "tire_force" in ride.band_limited and "acc_s" not in ride.band_limited
+    # the band's quadrature alone: 0.2 % (motovert's grid is 1000 points per decade)
+    assert ride.rms["tire_force"] == pytest.approx(ours, rel=2e-3)
+    assert ride.tire_load_ratio["wheel"] == pytest.approx(
+        ours / ((QC["m_s"] + QC["m_u"]) * G), rel=2e-3)
+    batch = ride_batch(model, "light", samples={"c_t": [QC["c_t"]]}, gd_n0=gd, speeds=[V],
+                       outputs=["acc_s", "tire_force"])
+    assert batch.rms["tire_force"].ravel()[0] == pytest.approx(ride.rms["tire_force"],
+                                                               rel=1e-9)
+
+
 # ------------------------------------- 2. two-wheel vehicles with a delayed rear wheel
 
 # A motorcycle set unlike `sport` and `paper`: a long rear (b > a), a light front wheel,

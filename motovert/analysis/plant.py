@@ -9,7 +9,7 @@ else by batched solves).  The frequency response (:mod:`motovert.analysis.freque
 the random-road ride (:mod:`motovert.analysis.ride`) both evaluate systems through it.
 """
 
-__all__ = ["Plant"]
+__all__ = ["Plant", "grows_with_road_velocity"]
 
 import numpy as np
 import sympy as sp
@@ -22,6 +22,9 @@ from motovert.graph import numeric_function, state_matrix
 # this; the round-off of C V diag(1/(s - lambda)) V^-1 B is then ~cond(V) eps ~ 1e-10.
 EIG_COND_LIMIT = 1e6
 _SOLVE_CHUNK = 2048  # frequencies per batched solve of the state-space fallback
+# A road-velocity growth coefficient below this share of the sizes of its terms is zero:
+# it comes from exactly cancelling products (round-off ~1e-16 of them).
+_GROWTH_ZERO = 1e-9
 
 # --------------------------------------------------------------------------- systems
 
@@ -194,6 +197,20 @@ class Plant:
                    (self.numeric.M, self.numeric.C, self.numeric.K))
         return np.linalg.eigvals(state_matrix(M, C, K))
 
+    def improper(self, roads, outputs):
+        """Per output (n_out,): does its response to any of the road inputs ``roads`` grow
+        like s at high frequency (:func:`grows_with_road_velocity`, in any set of a batch)?
+        A state space is proper: never."""
+        if self.model is None:
+            return np.zeros(len(outputs), dtype=bool)
+        maps = self.model.output_maps(self.numeric)
+        rows = [self.model.output_names.index(o) for o in outputs]
+        cols = [self.model.road_inputs.index(r) for r in roads]
+        grows = grows_with_road_velocity(
+            self.numeric.M, self.numeric.E_road_vel[..., :, cols], maps["qdd"][..., rows, :],
+            maps["road_vel"][..., rows, :][..., cols])
+        return np.reshape(grows, (-1, len(outputs))).any(axis=0)
+
     def response(self, freq_hz, inputs, outputs):
         """Complex response, shape batch + (n_out, n_in, n_freq), for raw input names."""
         s = 2j * np.pi * np.asarray(freq_hz, dtype=float)
@@ -208,6 +225,30 @@ class Plant:
                              f"{freq_hz[np.flatnonzero(~ok)[0]]:g} Hz: a pole on the imaginary "
                              "axis lies on the frequency grid")
         return H
+
+
+def grows_with_road_velocity(M, E_road_vel, Y_qdd, Y_road_vel):
+    """Whether each output's road response grows like ``s`` at high frequency, batch + (n_out,).
+
+    With ``M q'' + C q' + K q = E_r r + E_v r'`` and ``y = Yq q + Yqd q' + Yqdd q'' + D0 r +
+    D1 r'``, at high frequency ``q -> M^-1 E_v r / s``, so ``H(s) -> s P1 + O(1)`` with
+    ``P1 = Yqdd M^-1 E_v + D1``: nonzero for an output that follows the road velocity
+    through a damper straight to the road (a tyre force with tyre damping, an unsprung
+    acceleration).  On an ISO 8608 road (flat velocity PSD for waviness 2) such an output
+    has no finite RMS, however far beyond the band its crossover ``k/c`` lies.
+
+    Parameters
+    ----------
+    M : ndarray (..., n, n)
+    E_road_vel : ndarray (..., n, n_road)
+        The road-velocity map, restricted to the roads of interest.
+    Y_qdd, Y_road_vel : ndarray (..., n_out, n), (..., n_out, n_road)
+        The outputs' rows on the accelerations and on the road velocities.
+    """
+    G = np.linalg.solve(M, E_road_vel)
+    P1 = Y_qdd @ G + Y_road_vel
+    size = np.abs(Y_qdd) @ np.abs(G) + np.abs(Y_road_vel)
+    return (np.abs(P1) > _GROWTH_ZERO * size).any(axis=-1)
 
 
 def _second_order_response(model, numeric, s, inputs, outputs):

@@ -403,6 +403,22 @@ def _weights(setup, f):
             if o is not None]
 
 
+def _improper(model, numeric, Y, rows, roads):
+    """(m, n_out): the outputs of the sets ``rows`` whose response grows like s (no finite
+    variance above the band; :func:`~motovert.analysis.plant.grows_with_road_velocity`)."""
+    from motovert.analysis.plant import grows_with_road_velocity
+
+    cols = [model.road_inputs.index(r) for r in roads]
+    M = numeric.M[rows]
+
+    def stacked(x):
+        x = np.asarray(x)
+        return x[rows] if x.ndim == 3 else np.broadcast_to(x, (len(rows),) + x.shape)
+
+    return grows_with_road_velocity(M, stacked(numeric.E_road_vel)[..., cols],
+                                    stacked(Y["qdd"]), stacked(Y["road_vel"])[..., cols])
+
+
 def _variances(setup, stack, f, V, columns):
     """Variance per unit Gd(n0) (m, n_v) of every column for a stack of sets on grid f."""
     model, numeric, Y, wheelbase, rows, weights = stack
@@ -426,6 +442,9 @@ def _variances(setup, stack, f, V, columns):
     g = setup.n0**setup.waviness * f ** (-setup.waviness)
     if single.endswith("_vel"):
         g = g * (2 * np.pi * f) ** 2
+    improper = np.zeros((m, len(columns)), dtype=bool)  # weighted rows: never
+    improper[:, :n_out] = _improper(model, numeric, Y, rows, [front] if rear is None
+                                    else [front, rear])
     taus = (np.zeros((V.size, m)) if rear is None else
             wheelbase[rows][None, :] / V[:, None])  # (n_v, m)
     out = np.empty((m, V.size, len(columns)))
@@ -434,7 +453,8 @@ def _variances(setup, stack, f, V, columns):
         same = np.flatnonzero(np.all(taus == tau[:, None], axis=0))
         a, x = (A, X) if same.size == m else (A[same], None if X is None else X[same])
         spectra = Spectra(f, a.reshape(-1, f.size),
-                                None if x is None else x.reshape(-1, f.size), g, columns)
+                                None if x is None else x.reshape(-1, f.size), g, columns,
+                                improper=improper[same].reshape(-1))
         total, _, _ = integrate_spectra(spectra, V, tau, setup.waviness)
         out[same] = np.moveaxis(total.reshape(V.size, same.size, len(columns)), 1, 0)
     return {c: out[..., k] for k, c in enumerate(columns)}

@@ -111,6 +111,8 @@ class Spectra:
     columns: list  # output names, then "weighted_acc_wk" if any
     H_front: np.ndarray = field(repr=False, default=None)
     H_rear: np.ndarray = field(repr=False, default=None)
+    # (n_col,) bool: rows whose response grows like s (no finite tail above the band)
+    improper: np.ndarray | None = field(repr=False, default=None)
 
 
 def _spectra(setup, f):
@@ -125,6 +127,7 @@ def _spectra(setup, f):
     A = np.abs(Hf) ** 2 + (0.0 if Hr is None else np.abs(Hr) ** 2)
     X = None if Hr is None else Hf * np.conj(Hr)
     columns = list(setup.outputs)
+    improper = list(plant.improper([front] if rear is None else [front, rear], columns))
     # ISO 2631-1 weighted rows: Wk on the comfort point, We on the pitch acceleration
     for output, weighting, column in ((setup.comfort_output, "Wk", "weighted_acc_wk"),
                                       (setup.pitch_output, "We", "weighted_acc_we")):
@@ -135,10 +138,11 @@ def _spectra(setup, f):
         A = np.vstack([A, w2 * A[k]])
         X = None if X is None else np.vstack([X, w2 * X[k]])
         columns.append(column)
+        improper.append(False)  # the weightings fall like f^-3 above 100 Hz
     g = setup.n0**setup.waviness * f ** (-setup.waviness)
     if single.endswith("_vel"):
         g = g * (2 * np.pi * f) ** 2
-    return Spectra(f, A, X, g, columns, Hf, Hr)
+    return Spectra(f, A, X, g, columns, Hf, Hr, np.array(improper))
 
 
 def _expn(n_max, z):
@@ -173,6 +177,10 @@ def integrate_spectra(sp_, speeds, taus, waviness):
         p_hi = np.log((I_hi[1] + tiny) / (I_hi[0] + tiny)) / np.log(f[-1] / f[hi[0]])
         lo_size, hi_size = I_lo[:, 0] * f[0], np.broadcast_to(I_hi[1] * f[-1], band.shape)
         ok_lo, ok_hi = p_lo > _P_LO_MIN, np.broadcast_to(p_hi < _P_HI_MAX, band.shape)
+        if sp_.improper is not None:
+            # a response growing like s diverges above the band whatever the slope at its
+            # edge (a tyre damper's crossover k/c may lie beyond f_hi): no tail, flagged
+            ok_hi = ok_hi & ~sp_.improper
         tail = (np.where(ok_lo, lo_size / (p_lo + 1), 0.0)
                 + np.where(ok_hi, hi_size / (-p_hi - 1), 0.0))
         if sp_.X is not None:
