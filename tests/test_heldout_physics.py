@@ -866,3 +866,37 @@ def test_inplane_single_road_response_and_ride(inplane_file):
             rms_from_psd(DGRID, np.abs(H[name])**2 * road), rel=5e-3), name
     assert ride.weighted_acc_wk == pytest.approx(
         rms_from_psd(DGRID, (wk_weighting(DGRID) * np.abs(H["acc_s"]))**2 * road), rel=5e-3)
+
+
+# ------------------------------------------------ 6. the bike with its rider on the seat
+
+RIDER = dict(BIKE, m_s=205.0, I_y=61.0, m_r=96.0, k_r=38000.0, c_r=1150.0, l_r=0.27)
+
+
+def test_rider_bike_modes_and_statics(tmp_path_factory):
+    """motorcycle_rider with a changed set: the seat point l_r behind the bike's CG on a
+    pitching frame.  V adds k_r (z_r - z_s + l_r th)^2/2, D alike; q ends with z_r."""
+    v = RIDER
+    path = params_file(tmp_path_factory, "motorcycle_rider", "heavy_rider", v)
+    M4, C4, K4, _, _ = bike_matrices(v)
+    d = np.array([-1, v["l_r"], 0, 0, 1.0])       # seat extension z_r - (z_s - l_r th)
+    pad = lambda A: np.pad(A, ((0, 1), (0, 1)))     # noqa: E731
+    M = pad(M4)
+    M[4, 4] = v["m_r"]
+    K = pad(K4) + v["k_r"] * np.outer(d, d)
+    C = pad(C4) + v["c_r"] * np.outer(d, d)
+    model = get_model("motorcycle_rider")
+    num = model.numeric(str(path))
+    assert np.allclose(num.K, K, rtol=0, atol=1e-9 * np.abs(K).max())
+    assert np.allclose(num.C, C, rtol=0, atol=1e-9 * np.abs(C).max())
+    check_modes(modal_analysis(model, str(path)), M, C, K)
+    # Statics: the rider's weight acts l_r behind the CG, so it loads the front by
+    # (b - l_r)/(a + b) of itself and the rear by (a + l_r)/(a + b).
+    wb = v["a"] + v["b"]
+    front = G * (v["m_s"] * v["b"] + v["m_r"] * (v["b"] - v["l_r"])) / wb
+    rear = G * (v["m_s"] * v["a"] + v["m_r"] * (v["a"] + v["l_r"])) / wb
+    forces = model.static_loads(str(path))["forces"]
+    assert forces["K4"] == pytest.approx(front, rel=1e-12)
+    assert forces["K3"] == pytest.approx(rear, rel=1e-12)
+    assert forces["K1"] == pytest.approx(front + v["m_uf"] * G, rel=1e-12)
+    assert forces["K2"] == pytest.approx(rear + v["m_ur"] * G, rel=1e-12)
