@@ -737,13 +737,13 @@ INPLANE = dict(m_s=262.0, I_y=71.0, x_G=0.655, z_G=0.585, R_r=0.322, R_f=0.308, 
                k_sr=96000.0, c_sr=8200.0, k_tf=176000.0, c_tf=60.0, k_tr=207000.0, c_tr=95.0)
 
 
-def inplane_lagrangian(v):
-    """Our own planar Lagrangian of the side-view bike in minimal coordinates
-    x = (z, th, s, be): frame heave and pitch about its CG (its forward position held),
-    fork extension s down the frame-fixed axis d = (sin eps, -cos eps) through the axle,
-    swingarm rotation be relative to the frame about the pivot.  Returns the numeric
-    M, C, K (about the static pose), the preloads solved from the statics and the map from
-    (z, th, s, be) to motovert's (z_s, theta, z_uf, z_ur) to first order."""
+def inplane_kinematics(v):
+    """Our own side-view kinematics in minimal coordinates x = (z, th, s, be): frame heave
+    and pitch about its CG (its forward position held), fork extension s down the
+    frame-fixed axis d = (sin eps, -cos eps) through the axle, swingarm rotation be
+    relative to the frame about the pivot.  Returns the symbols, the point masses
+    ``[(m, position)]``, the element extensions from the static pose (fork along its axis,
+    shock eye to eye, the tyres' axle heights) and the weights' potential."""
     import sympy as sp
 
     z, th, s, be = xs = sp.symbols("z th s be")
@@ -769,38 +769,82 @@ def inplane_lagrangian(v):
     eye_a = frame_point(v["x_A"], v["z_A"])
     shock = sp.sqrt(((eye_a - eye_b).T * (eye_a - eye_b))[0])
     shock0 = float(shock.subs({x: 0 for x in xs}))
-    # element extensions from the static pose (fork: along its axis; tyres: vertical)
     ext = [s, shock - shock0, axle_f[1] - v["R_f"], axle_r[1] - v["R_r"]]
-    ks = [v["k_sf"], v["k_sr"], v["k_tf"], v["k_tr"]]
-    cs = [v["c_sf"], v["c_sr"], v["c_tf"], v["c_tr"]]
-    weights = G * (v["m_s"] * cg[1] + v["m_uf"] * axle_f[1] + v["m_sa"] * arm_cg[1]
-                   + v["m_ur"] * axle_r[1])
-    at0 = {x: 0 for x in xs}
-    # statics: dV/dx = 0 at x = 0 with V = weights + sum(k e^2/2 - F e) fixes the preloads
-    grad = lambda e: [float(sp.diff(e, x).subs(at0)) for x in xs]       # noqa: E731
-    Jext = np.array([grad(e) for e in ext])                             # (4 elems, 4 x)
-    F = np.linalg.solve(Jext.T, np.array(grad(weights)))
-    V = weights + sum(k * e**2 / 2 - f * e for k, f, e in zip(ks, F, ext, strict=True))
-    K = np.array([[float(sp.diff(V, a, b).subs(at0)) for b in xs] for a in xs])
-    C = sum(c * np.outer(j, j) for c, j in zip(cs, Jext, strict=True))
-    # kinetic energy: point masses' velocities J x', rotations th' and th' + be'
-    M = np.zeros((4, 4))
-    for m, point in ((v["m_s"], cg), (v["m_uf"], axle_f), (v["m_sa"], arm_cg),
-                     (v["m_ur"], axle_r)):
-        J = np.array([grad(point[0]), grad(point[1])])
-        M += m * J.T @ J
-    M[1, 1] += v["I_y"]
-    spin = np.array([0, 1, 0, 1.0])
-    M += v["I_sa"] * np.outer(spin, spin)
-    # motovert's coordinates (z_s, theta, z_uf, z_ur) = (z, th, axle heights) to first order
-    T = np.array([[1, 0, 0, 0], [0, 1, 0, 0.0], Jext[2], Jext[3]])
-    return M, C, K, dict(zip(["K4", "K3", "K1", "K2"], F, strict=True)), T, Jext
+    points = [(v["m_s"], cg), (v["m_uf"], axle_f), (v["m_sa"], arm_cg), (v["m_ur"], axle_r)]
+    weights = G * sum(m * point[1] for m, point in points)
+    return xs, points, ext, weights
+
+
+@functools.cache
+def inplane_equations():
+    """Our exact (nonlinear) equations of INPLANE's bike in x = (z, th, s, be), derived once
+    with sympy and lambdified: M(x) x'' = Q(x, x') + (tyre forces), with every position's
+    Jacobian J and its convective term J' x' = d(J x')/dx x', the fork and shock forces
+    F0 - k e - c e' along their extensions, the weights and both rotational inertias.  The
+    preloads F0 are arguments; the tyres are left to the caller (vertical, at the axles).
+    Returns (x, x', F_fork, F_shock) -> (M, Q, axle heights above static, their
+    gradients, the fork's and the shock's extension gradients)."""
+    import sympy as sp
+
+    v = INPLANE
+    xs, points, ext, weights = inplane_kinematics(v)
+    xd = sp.symbols("zd thd sd bed")
+    F_fork, F_shock = sp.symbols("F_fork F_shock")
+    xdv = sp.Matrix(xd)
+    Mx = sp.zeros(4, 4)
+    h = sp.zeros(4, 1)
+    for m, point in points:
+        J = point.jacobian(xs)
+        Mx += m * J.T * J
+        h += m * J.T * ((J * xdv).jacobian(xs) * xdv)
+    spin_th, spin_arm = sp.Matrix([0, 1, 0, 0]), sp.Matrix([0, 1, 0, 1])
+    Mx += v["I_y"] * spin_th * spin_th.T + v["I_sa"] * spin_arm * spin_arm.T
+    Q = -sp.Matrix([weights]).jacobian(xs).T - h
+    grads = []
+    for e, k, c, F0 in ((ext[0], v["k_sf"], v["c_sf"], F_fork),
+                        (ext[1], v["k_sr"], v["c_sr"], F_shock)):
+        grad = sp.Matrix([e]).jacobian(xs)
+        Q += (F0 - k * e - c * (grad * xdv)[0]) * grad.T
+        grads.append(grad)
+    axles = sp.Matrix([ext[2], ext[3]])
+    fn = sp.lambdify([xs, xd, F_fork, F_shock],
+                     [Mx, Q, axles, axles.jacobian(xs), grads[0], grads[1]], "numpy")
+
+    def numeric(x, xd, F_fork, F_shock):
+        return [np.asarray(a, dtype=np.result_type(x, xd, float)).reshape(shape) for a, shape
+                in zip(fn(x, xd, F_fork, F_shock), [(4, 4), (4,), (2,), (2, 4), (4,), (4,)],
+                       strict=True)]
+    return numeric
+
+
+def inplane_linear(v):
+    """Our Lagrangian of a set with INPLANE's geometry, masses, fork and shock, linearised
+    about the static pose: the preloads from the statics (at x = 0 the weights' gradient
+    balances the four elements' forces along their extensions' gradients), then M = M(0)
+    and K, C as the complex-step derivatives (exact to round-off) of the generalised
+    forces, tyres included.  Also the map T from (z, th, s, be) to motovert's
+    (z_s, theta, z_uf, z_ur) to first order, and the extensions' gradients."""
+    eqs = inplane_equations()
+    zero = np.zeros(4)
+    Mx, Q0, _, gh, gs, gl = eqs(zero, zero, 0.0, 0.0)        # Q0 = -grad(weights)
+    Jext = np.vstack([gs, gl, gh])
+    F = np.linalg.solve(Jext.T, -Q0)
+    kt, ct = np.array([v["k_tf"], v["k_tr"]]), np.array([v["c_tf"], v["c_tr"]])
+
+    def forces(x, xd):
+        _, Q, heights, grads, _, _ = eqs(x, xd, F[0], F[1])
+        return Q + grads.T @ (F[2:] - kt * heights - ct * (grads @ xd))
+
+    step = 1e-30
+    K = -np.column_stack([forces(1j * step * e, zero).imag / step for e in np.eye(4)])
+    C = -np.column_stack([forces(zero, 1j * step * e).imag / step for e in np.eye(4)])
+    T = np.array([[1, 0, 0, 0], [0, 1, 0, 0.0], gh[0], gh[1]])
+    return Mx, C, K, dict(zip(["K4", "K3", "K1", "K2"], F, strict=True)), T, Jext
 
 
 @functools.cache
 def inplane_reference():
-    """Our Lagrangian of INPLANE, derived once (sympy: a few seconds)."""
-    return inplane_lagrangian(INPLANE)
+    return inplane_linear(INPLANE)
 
 
 @pytest.fixture(scope="module")
@@ -900,3 +944,89 @@ def test_rider_bike_modes_and_statics(tmp_path_factory):
     assert forces["K3"] == pytest.approx(rear, rel=1e-12)
     assert forces["K1"] == pytest.approx(front + v["m_uf"] * G, rel=1e-12)
     assert forces["K2"] == pytest.approx(rear + v["m_ur"] * G, rel=1e-12)
+
+
+def test_inplane_bump_with_lift_off(tmp_path_factory):
+    """The raked bike (tyres undamped here: how a damped tyre's force is clipped is a
+    modelling choice) over a 7 cm bump at 16 m/s: both wheels leave the road.  motovert's
+    exact equations against ours, in motovert's coordinates (the axle heights are exact
+    functions of x)."""
+    v = dict(INPLANE, c_tf=0.0, c_tr=0.0)
+    path = params_file(tmp_path_factory, "motorcycle_inplane", "raked_bump", v)
+    _, _, _, preloads, _, _ = inplane_reference()     # the preloads: no k or c in them
+    eqs = inplane_equations()
+    V, T, x0, L = 16.0, 0.7, 0.5, 0.4
+    bump = CosineBump(0.07, length=L, x0=x0)
+    road = lambda x: float(bump.height(x))                          # noqa: E731
+    delay = v["p"] / V
+    kt = np.array([v["k_tf"], v["k_tr"]])
+    F0 = np.array([preloads["K1"], preloads["K2"]])
+
+    def tyres(t, x):
+        r = np.array([road(V * t), road(V * (t - delay))])
+        Mx, Q, heights, grads, _, _ = eqs(x[:4], x[4:], preloads["K4"], preloads["K3"])
+        return Mx, Q, heights, grads, r
+
+    def rhs(t, x):
+        Mx, Q, heights, grads, r = tyres(t, x)
+        load = np.maximum(F0 - kt * (heights - r), 0.0)       # vertical, cannot pull
+        return np.concatenate([x[4:], np.linalg.solve(Mx, Q + grads.T @ load)])
+
+    def contact(i):
+        def event(t, x):
+            _, _, heights, _, r = tyres(t, x)
+            return F0[i] - kt[i] * (heights[i] - r[i])
+        return event
+
+    res = simulate("motorcycle_inplane", str(path), road=bump, speed=V, duration=T,
+                   dt=1e-3, nonlinear=True, rtol=1e-9, atol=1e-12)
+    breaks = sorted({0.0, x0 / V, (x0 + L) / V, x0 / V + delay, (x0 + L) / V + delay, T})
+    t, x = integrate_piecewise(rhs, np.zeros(8), breaks, res.t,
+                               events=[contact(0), contact(1)])
+    assert np.array_equal(t, res.t)
+    heights = np.array([eqs(xi[:4], xi[4:], 0.0, 0.0)[2] for xi in x])
+    ours = {"z_s": x[:, 0], "theta": x[:, 1], "z_uf": heights[:, 0], "z_ur": heights[:, 1]}
+    # both integrators at rtol 1e-9 (ours 1e-11), the contact changes as events in both:
+    # 1e-6 of each signal's range
+    for name, ref in ours.items():
+        assert np.max(np.abs(res[name] - ref)) < 1e-6 * np.ptp(ref), name
+    assert {flight["tire"] for flight in res.lift_off} == {"front", "rear"}
+
+
+def test_iso8608_class_values():
+    # ISO 8608 Table: Gd(n0) [1e-6 m^3] of the classes, geometric means 16 x 4^k, bounds a
+    # factor 2 either side.  Exact decimal arithmetic: 1e-12.
+    from motovert.road import gd_n0
+
+    for k, cls in enumerate("ABCDEFGH"):
+        assert gd_n0(cls) == pytest.approx(16e-6 * 4**k, rel=1e-12)
+        if cls != "A":
+            assert gd_n0(cls, bound="lower") == pytest.approx(8e-6 * 4**k, rel=1e-12)
+        if cls != "H":
+            assert gd_n0(cls, bound="upper") == pytest.approx(32e-6 * 4**k, rel=1e-12)
+
+
+def test_bike_bump_linear_with_the_delayed_rear(bike_file):
+    """Linear 4-DOF bike over a cosine bump: the rear wheel meets it (a + b)/V later."""
+    v, V, T, x0, L = BIKE, 12.0, 1.2, 0.8, 0.6
+    M, C, K, Er, Ev = bike_matrices(v)
+    bump = CosineBump(0.04, length=L, x0=x0)
+    delay = (v["a"] + v["b"]) / V
+    Minv = np.linalg.inv(M)
+
+    def rhs(t, x):
+        r = np.array([bump.height(V * t), bump.height(V * (t - delay))], dtype=float)
+        rd = V * np.array([bump.slope(V * t), bump.slope(V * (t - delay))], dtype=float)
+        return np.concatenate([x[4:], Minv @ (Er @ r + Ev @ rd - K @ x[:4] - C @ x[4:])])
+
+    res = simulate("motorcycle", str(bike_file), road=bump, speed=V, duration=T, dt=2e-4)
+    breaks = sorted({0.0, x0 / V, (x0 + L) / V, x0 / V + delay, (x0 + L) / V + delay, T})
+    t, x = integrate_piecewise(rhs, np.zeros(8), breaks, res.t)
+    assert np.array_equal(t, res.t)
+    ours = {"z_s": x[:, 0], "theta": x[:, 1], "z_uf": x[:, 2], "z_ur": x[:, 3],
+            "travel_rear": x[:, 0] - v["b"] * x[:, 1] - x[:, 3]}
+    # motovert holds the sampled road linearly between the samples (see the chain's step):
+    # an error ~ dt^2, measured 4.5e-4 of the front wheel's range at 1 ms, 1.8e-5 at 0.2 ms
+    # and 4.6e-6 at 0.1 ms (z_uf, the largest); at 0.2 ms we allow 5e-5
+    for name, ref in ours.items():
+        assert np.max(np.abs(res[name] - ref)) < 5e-5 * np.ptp(ref), name
