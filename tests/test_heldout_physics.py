@@ -1030,3 +1030,47 @@ def test_bike_bump_linear_with_the_delayed_rear(bike_file):
     # and 4.6e-6 at 0.1 ms (z_uf, the largest); at 0.2 ms we allow 5e-5
     for name, ref in ours.items():
         assert np.max(np.abs(res[name] - ref)) < 5e-5 * np.ptp(ref), name
+
+
+def test_bike_bump_nonlinear_with_lift_off(tmp_path_factory):
+    """The changed bike (tyres undamped) thrown by a 6 cm bump at 18 m/s, our own exact
+    equations: the suspension points a sin(th), -b sin(th) from the CG move the springs,
+    whose forces act on the pitch through the levers a cos(th), b cos(th) (virtual work of
+    the heights z_s + a sin th, z_s - b sin th); the tyres F_t0 + k_t (r - z_u) >= 0."""
+    v = dict(BIKE, c_tr=0.0)
+    path = params_file(tmp_path_factory, "motorcycle", "odd_bike_hard", v)
+    a, b, V, T, x0, L = v["a"], v["b"], 18.0, 0.8, 0.6, 0.35
+    wb = a + b
+    Fsf, Fsr = v["m_s"] * G * b / wb, v["m_s"] * G * a / wb
+    Ft0 = np.array([Fsf + v["m_uf"] * G, Fsr + v["m_ur"] * G])
+    kt = np.array([v["k_tf"], v["k_tr"]])
+    bump = CosineBump(0.06, length=L, x0=x0)
+    delay = wb / V
+
+    def rhs(t, x):
+        zs, th, zuf, zur, vs, vth, vuf, vur = x
+        r = np.array([bump.height(V * t), bump.height(V * (t - delay))], dtype=float)
+        # suspension forces pushing apart (compression positive), preload included
+        ff = Fsf - v["k_sf"] * (zs + a * math.sin(th) - zuf) \
+            - v["c_sf"] * (vs + a * math.cos(th) * vth - vuf)
+        fr = Fsr - v["k_sr"] * (zs - b * math.sin(th) - zur) \
+            - v["c_sr"] * (vs - b * math.cos(th) * vth - vur)
+        tyre = np.maximum(Ft0 + kt * (r - np.array([zuf, zur])), 0.0)
+        return [vs, vth, vuf, vur, (ff + fr) / v["m_s"] - G,
+                (a * math.cos(th) * ff - b * math.cos(th) * fr) / v["I_y"],
+                (tyre[0] - ff) / v["m_uf"] - G, (tyre[1] - fr) / v["m_ur"] - G]
+
+    def contact(i):
+        return lambda t, x: Ft0[i] + kt[i] * (
+            float(bump.height(V * (t - i * delay))) - x[2 + i])
+
+    res = simulate("motorcycle", str(path), road=bump, speed=V, duration=T, dt=1e-3,
+                   nonlinear=True, rtol=1e-9, atol=1e-12)
+    breaks = sorted({0.0, x0 / V, (x0 + L) / V, x0 / V + delay, (x0 + L) / V + delay, T})
+    t, x = integrate_piecewise(rhs, np.zeros(8), breaks, res.t,
+                               events=[contact(0), contact(1)])
+    assert np.array_equal(t, res.t)
+    # both at tight tolerances, contacts as events: 1e-6 of each signal's range
+    for k, name in enumerate(["z_s", "theta", "z_uf", "z_ur"]):
+        assert np.max(np.abs(res[name] - x[:, k])) < 1e-6 * np.ptp(x[:, k]), name
+    assert {flight["tire"] for flight in res.lift_off} == {"front", "rear"}
