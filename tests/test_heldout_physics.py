@@ -524,37 +524,37 @@ def integrate_piecewise(rhs, x0, breaks, t_out, events=()):
 QC_LIFT = dict(m_s=165.0, m_u=48.0, k_s=31000.0, c_s=900.0, k_t=140000.0, c_t=0.0)
 
 
-@pytest.fixture(scope="module")
-def lift_file(tmp_path_factory):
-    return params_file(tmp_path_factory, "quarter_car", "jumpy", QC_LIFT)
-
-
-def quarter_car_unilateral(v, road, speed):
-    """Deviations from the static equilibrium; the total tyre force is
-    F_t0 + k_t (r - z_u), clipped at 0 (the tyre cannot pull), F_t0 = (m_s + m_u) g."""
+def quarter_car_unilateral(v, bump, speed):
+    """Deviations from the static equilibrium; the total tyre force
+    F_t0 + k_t (r - z_u) + c_t (r' - z_u') is clipped at 0 (the tyre cannot pull, its
+    damper neither), F_t0 = (m_s + m_u) g."""
     F0 = (v["m_s"] + v["m_u"]) * G
 
-    def tyre(t, zu):
-        return max(F0 + v["k_t"] * (road(speed * t) - zu), 0.0) - F0
+    def total(t, x):
+        r, rd = float(bump.height(speed * t)), speed * float(bump.slope(speed * t))
+        return F0 + v["k_t"] * (r - x[1]) + v["c_t"] * (rd - x[3])
+
+    def tyre(t, x):
+        return max(total(t, x), 0.0) - F0
 
     def rhs(t, x):
         zs, zu, vs, vu = x
         fs = v["k_s"] * (zs - zu) + v["c_s"] * (vs - vu)
-        return [vs, vu, -fs / v["m_s"], (fs + tyre(t, zu)) / v["m_u"]]
+        return [vs, vu, -fs / v["m_s"], (fs + tyre(t, x)) / v["m_u"]]
 
-    contact = lambda t, x: F0 + v["k_t"] * (road(speed * t) - x[1])   # noqa: E731
-    return rhs, tyre, contact
+    return rhs, tyre, total
 
 
-def test_quarter_car_bump_with_lift_off(lift_file):
-    v, V, T = QC_LIFT, 14.0, 0.8
+@pytest.mark.parametrize("c_t", [0.0, 400.0])
+def test_quarter_car_bump_with_lift_off(tmp_path_factory, c_t):
+    v, V, T = dict(QC_LIFT, c_t=c_t), 14.0, 0.8
+    path = params_file(tmp_path_factory, "quarter_car", "jumpy", v)
     bump = CosineBump(0.09, length=0.35, x0=0.7)
-    road = lambda x: float(bump.height(x))                          # noqa: E731
-    rhs, tyre, contact = quarter_car_unilateral(v, road, V)
+    rhs, tyre, contact = quarter_car_unilateral(v, bump, V)
     t_out = np.arange(0.0, T + 1e-12, 1e-3)
     breaks = [0.0, 0.7 / V, (0.7 + 0.35) / V, T]
     t, x = integrate_piecewise(rhs, [0, 0, 0, 0], breaks, t_out, events=[contact])
-    ours_tyre = np.array([tyre(ti, zu) for ti, zu in zip(t, x[:, 1], strict=True)])
+    ours_tyre = np.array([tyre(ti, xi) for ti, xi in zip(t, x, strict=True)])
     F0 = (v["m_s"] + v["m_u"]) * G
     assert ours_tyre.min() == pytest.approx(-F0)             # the wheel really flies
     ours = {"z_s": x[:, 0], "z_u": x[:, 1], "travel": x[:, 0] - x[:, 1],
@@ -562,9 +562,10 @@ def test_quarter_car_bump_with_lift_off(lift_file):
     # Two integrators of the same equations: at motovert's default tolerances (rtol 1e-6)
     # the global error through the flight and the landing reaches ~4e-5 of each signal's
     # range (measured: 2.3e-6 m on z_s); tightened to rtol 1e-9 it falls to ~5e-8, which
-    # shows the equations are the same, not merely close.
+    # shows the equations are the same, not merely close (clipping only the spring part
+    # of a damped tyre would differ by 7 % of the wheel's range).
     for options, tol in (({}, 1e-4), ({"rtol": 1e-9, "atol": 1e-12}, 1e-6)):
-        res = simulate("quarter_car", str(lift_file), road=bump, speed=V, duration=T,
+        res = simulate("quarter_car", str(path), road=bump, speed=V, duration=T,
                        dt=1e-3, nonlinear=True, **options)
         assert np.allclose(res.t, t, atol=1e-12)
         for name, ref in ours.items():
