@@ -1075,3 +1075,67 @@ def test_bike_bump_nonlinear_with_lift_off(tmp_path_factory):
     for k, name in enumerate(["z_s", "theta", "z_uf", "z_ur"]):
         assert np.max(np.abs(res[name] - x[:, k])) < 1e-6 * np.ptp(x[:, k]), name
     assert {flight["tire"] for flight in res.lift_off} == {"front", "rear"}
+
+
+# ---------------------------------------- 7. elasticities against our own finite differences
+
+def test_bike_elasticities_against_finite_differences(tmp_path_factory):
+    """motovert differentiates analytically; we perturb ln p by +-h in our own model and
+    take central differences: truncation ~ h^2 f''' ~ 1e-8 (h = 1e-4), round-off
+    ~ eps / h ~ 1e-12 (eigenvalues) or the ride grid's smooth quadrature error."""
+    from motovert.analysis.sensitivity import sensitivity
+
+    v = dict(BIKE, c_tr=0.0)        # no tyre damping: every ride metric is finite
+    path = params_file(tmp_path_factory, "motorcycle", "odd_bike_sens", v)
+    V, gd = 15.0, 1024e-6
+    result = sensitivity("motorcycle", str(path), road_class="D", speed=V)
+    base_modes = modal_analysis("motorcycle", str(path)).modes
+    h = 1e-4
+
+    def modes_of(values):
+        M, C, K, _, _ = bike_matrices(values)
+        return undamped_hz(M, K), np.linalg.eigvals(state_matrix(M, C, K))
+
+    f0, lam0 = modes_of(v)
+    for key in result.parameters:
+        (fp, lp), (fm, lm) = (modes_of(dict(v, **{key: v[key] * math.exp(s)}))
+                              for s in (h, -h))
+        for mode in base_modes:
+            i = int(np.argmin(np.abs(f0 - mode.undamped_frequency_hz)))
+            ours = (math.log(fp[i]) - math.log(fm[i])) / (2 * h)
+            theirs = result.modes[mode.name]["undamped_frequency_hz"][key]
+            assert theirs == pytest.approx(ours, abs=1e-6), (mode.name, key)
+            # the mode's two damped roots (a conjugate pair, or two real roots of an
+            # overdamped mode), followed to the perturbed sets by proximity:
+            # wn = sqrt(l1 l2), zeta = -(l1 + l2) / (2 wn)
+            roots = [lam0[np.argmin(np.abs(lam0 - r))] for r in np.atleast_1d(mode.eigenvalues)]
+            pairs = [[lam[np.argmin(np.abs(lam - r))] for r in roots] for lam in (lp, lm)]
+            wn = [math.sqrt((r1 * r2).real) for r1, r2 in pairs]
+            zeta = [-(r1 + r2).real / (2 * w) for (r1, r2), w in zip(pairs, wn, strict=True)]
+            for quantity, (yp, ym) in (("natural_frequency_hz", wn), ("damping_ratio", zeta)):
+                ours = (math.log(yp) - math.log(ym)) / (2 * h)
+                theirs = result.modes[mode.name][quantity][key]
+                assert theirs == pytest.approx(ours, abs=1e-6), (mode.name, quantity, key)
+
+    # Ride metrics on a grid of 0.005-2000 Hz (the tails beyond hold < 1e-3 of each
+    # variance and change with the parameters as smoothly): elasticities to 3e-3.
+    f = np.logspace(np.log10(0.005), np.log10(2000.0), 30_001)
+    road = iso8608_psd(f, V, gd)
+    wk2 = wk_weighting(f) ** 2
+    statics = lambda w: (w["m_s"] * G * w["b"] / (w["a"] + w["b"]) + w["m_uf"] * G,  # noqa
+                         w["m_s"] * G * w["a"] / (w["a"] + w["b"]) + w["m_ur"] * G)
+
+    def metrics(values):
+        H = bike_response(values, f, V)
+        rms = {n: rms_from_psd(f, np.abs(H[n])**2 * road) for n in H}
+        front, rear = statics(values)
+        return {"weighted_acc_wk": rms_from_psd(f, wk2 * np.abs(H["acc_s"])**2 * road),
+                "tire_load_ratio": max(rms["tire_force_front"] / front,
+                                       rms["tire_force_rear"] / rear),
+                "travel_front": rms["travel_front"], "travel_rear": rms["travel_rear"]}
+
+    for key in ("m_s", "a", "k_sf", "c_sr", "k_tr"):
+        hp, hm = (metrics(dict(v, **{key: v[key] * math.exp(s)})) for s in (1e-3, -1e-3))
+        for name in hp:
+            ours = (math.log(hp[name]) - math.log(hm[name])) / 2e-3
+            assert result.ride[name][key] == pytest.approx(ours, abs=3e-3), (name, key)
