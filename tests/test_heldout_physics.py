@@ -1139,3 +1139,63 @@ def test_bike_elasticities_against_finite_differences(tmp_path_factory):
         for name in hp:
             ours = (math.log(hp[name]) - math.log(hm[name])) / 2e-3
             assert result.ride[name][key] == pytest.approx(ours, abs=3e-3), (name, key)
+
+
+# ------------------------------------------------ 8. many sets at once (batches, studies)
+
+# Four bikes at once, several keys varied together, one of them with an overdamped pitch.
+BATCH = {"k_sf": [9000.0, 14500.0, 26000.0, 40000.0], "c_sr": [700.0, 3900.0, 1500.0, 6000.0],
+         "m_s": [180.0, 310.0, 250.0, 420.0], "a": [0.75, 0.58, 0.66, 0.5]}
+
+
+def batch_sets():
+    return [dict(BIKE, c_tr=0.0, **{k: vals[i] for k, vals in BATCH.items()})
+            for i in range(4)]
+
+
+def test_modal_batch_against_our_eigenvalues(bike_file):
+    from motovert.modal import modal_batch
+
+    batch = modal_batch("motorcycle", str(bike_file), samples=BATCH)
+    assert batch.valid.all()
+    for i, v in enumerate(batch_sets()):
+        M, C, K, _, _ = bike_matrices(dict(v, c_tr=BIKE["c_tr"]))   # the file's c_tr
+        assert np.allclose(np.sort(batch.undamped_frequency_hz[i]), undamped_hz(M, K),
+                           rtol=1e-7)
+        lam = np.linalg.eigvals(state_matrix(M, C, K))
+        # each mode's (natural frequency, damping ratio) is that of a pair of our roots:
+        # the conjugate pairs and, for overdamped modes, two real roots (sqrt(l1 l2))
+        for wn, zeta in zip(batch.natural_frequency_hz[i], batch.damping_ratio[i],
+                            strict=True):
+            w = 2 * np.pi * wn
+            # roots of s^2 + 2 zeta w s + w^2
+            roots = np.roots([1.0, 2 * zeta * w, w**2])
+            for r in roots:
+                assert np.min(np.abs(lam - r)) < 1e-6 * abs(r), (i, wn, zeta)
+
+
+def test_ride_batch_closed_form_against_our_integrals(tmp_path_factory):
+    from motovert.analysis.ride_batch import ride_batch
+
+    path = params_file(tmp_path_factory, "motorcycle", "odd_bike_batch", dict(BIKE, c_tr=0.0))
+    speeds, gd = [8.0, 26.0], 1024e-6
+    batch = ride_batch("motorcycle", str(path), samples=BATCH, road_classes="D",
+                       speeds=speeds, outputs=["acc_s", "travel_front", "tire_force_front",
+                                                "tire_force_rear"])
+    assert batch.valid.all()
+    for i, v in enumerate(batch_sets()):
+        front = v["m_s"] * G * v["b"] / (v["a"] + v["b"]) + v["m_uf"] * G
+        rear = v["m_s"] * G * v["a"] / (v["a"] + v["b"]) + v["m_ur"] * G
+        for j, V in enumerate(speeds):
+            H = bike_response(v, DGRID, V)
+            road = iso8608_psd(DGRID, V, gd)
+            rms = {n: rms_from_psd(DGRID, np.abs(H[n])**2 * road) for n in H}
+            # exact closed form against our quadrature: 0.5 % as for ride_response
+            for name in ("acc_s", "travel_front", "tire_force_rear"):
+                assert batch.rms[name][i, j, 0] == pytest.approx(rms[name], rel=5e-3)
+            a_w = rms_from_psd(DGRID, wk_weighting(DGRID)**2 * np.abs(H["acc_s"])**2 * road)
+            assert batch.weighted_acc_wk[i, j, 0] == pytest.approx(a_w, rel=5e-3)
+            assert batch.tire_load_ratio["front"][i, j, 0] == pytest.approx(
+                rms["tire_force_front"] / front, rel=5e-3)
+            assert batch.tire_load_ratio["rear"][i, j, 0] == pytest.approx(
+                rms["tire_force_rear"] / rear, rel=5e-3)
