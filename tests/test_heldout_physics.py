@@ -1199,3 +1199,68 @@ def test_ride_batch_closed_form_against_our_integrals(tmp_path_factory):
                 rms["tire_force_front"] / front, rel=5e-3)
             assert batch.tire_load_ratio["rear"][i, j, 0] == pytest.approx(
                 rms["tire_force_rear"] / rear, rel=5e-3)
+
+
+# -------------------------------------- 9. the Gaussian equivalent linearisation of a damper
+
+def test_equivalent_damping_of_an_asymmetric_damper(tmp_path_factory):
+    """Our own fixed point: for a damping c, the extension rate's RMS sigma on the ISO road
+    (our integral of |j w H_travel|^2 G); then c = E[F(v) v] / sigma^2 with v ~ N(0, sigma^2)
+    and F the piecewise-linear curve (extrapolated with its end slopes), by quadrature.
+    With a linear spring the mean packing E[F(v)] / k_s does not change the coefficient."""
+    from scipy.integrate import quad
+
+    from motovert.models import get_model
+    from motovert.suspension.equivalent import equivalent_linearisation
+
+    v = dict(m_s=240.0, m_u=35.0, k_s=26000.0, c_s=1800.0, k_t=180000.0, c_t=0.0)
+    vel = np.array([-1.5, -0.25, 0.0, 0.3, 1.5])
+    force = np.array([-900.0, -450.0, 0.0, 1500.0, 3300.0])
+    path = tmp_path_factory.mktemp("heldout") / "dyno.toml"
+    path.write_text('model = "quarter_car"\nname = "dyno"\n'
+                    + "\n".join(f"{k} = {x!r}" for k, x in v.items() if k != "c_t")
+                    + f"\n[curves.damper_front]\nvelocity = {vel.tolist()}\n"
+                    f"force = {force.tolist()}\n", encoding="utf-8")
+    V, gd = 18.0, 1024e-6
+    f = np.logspace(-3, 4, 40_001)                  # the rate converges: ~1/f above hop
+    road = iso8608_psd(f, V, gd)
+
+    def curve(x):
+        slope = (force[-1] - force[-2]) / (vel[-1] - vel[-2]) if x > vel[-1] else (
+            (force[1] - force[0]) / (vel[1] - vel[0]) if x < vel[0] else None)
+        if slope is None:
+            return float(np.interp(x, vel, force))
+        end = (vel[-1], force[-1]) if x > vel[-1] else (vel[0], force[0])
+        return end[1] + slope * (x - end[0])
+
+    def sigma_of(c):
+        H = quarter_car_response(dict(v, c_s=c), f)
+        return rms_from_psd(f, np.abs(2j * np.pi * f * H["travel"])**2 * road)
+
+    def gaussian_mean(g, s):
+        """E[g(v)] for v ~ N(0, s^2), by quadrature between the curve's kinks."""
+        def integrand(x):
+            return g(x) * math.exp(-x * x / (2 * s * s)) / (s * math.sqrt(2 * math.pi))
+        edges = [-12 * s, *[x for x in vel if abs(x) < 12 * s], 12 * s]
+        return sum(quad(integrand, lo, hi, limit=200)[0]
+                   for lo, hi in zip(edges[:-1], edges[1:], strict=True))
+
+    c = 3400.0
+    for _ in range(60):
+        s = sigma_of(c)
+        c_new = gaussian_mean(lambda x: curve(x) * x, s) / s**2
+        if abs(c_new - c) < 1e-10 * c:
+            break
+        c = c_new
+    mean_force = gaussian_mean(curve, s)
+    eq = equivalent_linearisation(get_model("quarter_car"), str(path), road_class="D",
+                                  speed=V)
+    # the spectral RMS behind both: ~1e-4 apart (grids and tails); the coefficient
+    # follows it through a smooth fixed point: 1e-3
+    assert eq.coefficients["c_s"] == pytest.approx(c, rel=1e-3)
+    assert eq.rms["front"]["velocity"] == pytest.approx(s, rel=1e-3)
+    assert eq.rms["front"]["mean_damper_force"] == pytest.approx(mean_force, rel=1e-3)
+    assert eq.rms["front"]["mean_compression"] == pytest.approx(mean_force / v["k_s"],
+                                                                rel=1e-3)
+    # the tangent at the kink: the mean of the one-sided slopes 450/0.25 and 1500/0.3
+    assert eq.tangent["c_s"] == pytest.approx((1800.0 + 5000.0) / 2, rel=1e-12)
