@@ -1265,3 +1265,28 @@ def test_equivalent_damping_of_an_asymmetric_damper(tmp_path_factory):
                                                                 rel=1e-3)
     # the tangent at the kink: the mean of the one-sided slopes 450/0.25 and 1500/0.3
     assert eq.tangent["c_s"] == pytest.approx((1800.0 + 5000.0) / 2, rel=1e-12)
+
+
+def test_sharp_step_is_applied_at_its_time(qc_model):
+    """A sharp 2 cm step (no rise) on the damped-tyre quarter car, between two samples and
+    on one.  Exact response: nothing before t0 = x0/V; at t0 the wheel's velocity jumps by
+    c_t h / m_u (the tyre damper's impulse) and the road stays at h.  motovert's linear
+    simulation used to ramp the jump over the sample interval that held it (an error of
+    ~2 % of the wheel's range at dt = 1 ms, falling only like dt); it must be exact (to
+    the discretisation's round-off, 1e-9 of the range)."""
+    _, model = qc_model
+    v, V, h, T = QC, 10.0, 0.02, 0.5
+    M, C, K, er, ev = quarter_car_matrices(v)
+    Minv = np.linalg.inv(M)
+    for x0 in (1.0, 1.00037):
+        t0 = x0 / V
+        res = simulate(model, "light", road=Step(h, x0=x0), speed=V, duration=T, dt=1e-3)
+        sol = solve_ivp(lambda t, x: np.concatenate([x[2:], Minv @ (er * h - K @ x[:2]
+                                                                    - C @ x[2:])]),
+                        (t0, T), np.concatenate([[0.0, 0.0], Minv @ ev * h]),
+                        method="DOP853", rtol=1e-12, atol=1e-15, dense_output=True)
+        after = res.t >= t0
+        x = np.zeros((res.t.size, 4))
+        x[after] = sol.sol(res.t[after]).T
+        for k, name in enumerate(["z_s", "z_u"]):
+            assert np.max(np.abs(res[name] - x[:, k])) < 1e-9 * np.ptp(x[:, k]), (name, x0)

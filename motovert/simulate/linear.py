@@ -8,7 +8,8 @@ states ``x = [q, p]`` with ``p = q' - M^-1 E_v r``, so tyre damping (the road ve
 exactly for inputs linear between the samples.  Outputs that depend on the road velocity
 directly (the load of a damped tyre) have no proper realisation; they are evaluated from
 the states and the profile's exact road velocity ``V dr/dx`` instead, with the same
-linearised output rows.
+linearised output rows.  The road's jumps (a sharp step) are applied exactly at their
+times, between the samples (:func:`foh_with_jumps`), not as ramps over a sample.
 """
 
 from functools import lru_cache
@@ -22,7 +23,7 @@ from motovert.lti import state_space
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
 from motovert.simulate.result import lift_off_intervals
 
-__all__ = ["simulate_linear", "foh_response"]
+__all__ = ["simulate_linear", "foh_response", "foh_with_jumps"]
 
 # Largest condition number of the eigenvector matrix of the discrete state matrix for
 # which the modal recursion is used: its rounding is about cond * eps (1e-8 here).
@@ -77,6 +78,55 @@ def foh_response(A, B, t, U, x0):
         Z[j] = lfilter([1.0], [1.0, -lam[j]], Z[j], zi=[lam[j] * z0[j]])[0]
     X[:, 1:] = (V @ Z).real
     return X
+
+
+def foh_with_jumps(A, B, t, U, x0, jumps):
+    """:func:`foh_response` for inputs that jump between (or at) the samples, exactly.
+
+    A jump ``dr`` of input i at ``t_j`` is not a ramp over the sample interval that holds
+    it (what the first-order hold of the samples alone makes of it: the jump shifted by up
+    to a sample, an error of order ``dt`` of the response).  By superposition, the
+    samples less the jump (continuous there) take the first-order hold, and the jump
+    adds the exact response to the step ``dr`` from ``t_j``: at the first sample
+    ``t_k >= t_j`` the state ``Gamma(t_k - t_j) B dr``, ``Gamma(tau) = integral_0^tau
+    e^(A s) ds`` (the top right block of ``expm([[A tau, B tau], [0, 0]])``), then the
+    hold of the constant input ``dr`` (exact).
+
+    Parameters
+    ----------
+    A, B, t, U, x0
+        As :func:`foh_response`; ``U`` holds the sampled inputs, jumps included.
+    jumps : list of (float, int, float)
+        ``(t_j [s], input index, dr)`` (:meth:`~motovert.simulate.roads.RoadSignals.jumps`).
+
+    Returns
+    -------
+    numpy.ndarray
+        States, shape (n, len(t)).
+    """
+    U = np.array(U, dtype=float)
+    n, m = A.shape[0], B.shape[1]
+    extra = np.zeros((n, t.size))
+    dt = float(t[1] - t[0])
+    for tj, i, dr in jumps:
+        k = int(np.searchsorted(t, tj - 1e-9 * dt))
+        if k >= t.size:
+            continue
+        if 0 < k < t.size - 1 and abs(U[i, k + 1] - U[i, k] - dr) < abs(U[i, k] - U[i, k - 1]
+                                                                          - dr):
+            k += 1  # t_j within rounding of t_k, whose sample lacks the jump
+        U[i, k:] -= dr
+        tau = max(float(t[k]) - tj, 0.0)
+        G = np.zeros((n + 1, n + 1))
+        G[:n, :n], G[:n, n] = A * tau, B[:, i] * tau
+        xk = scipy.linalg.expm(G)[:n, n] * dr
+        if t.size - k < 2:
+            extra[:, k] += xk
+            continue
+        step = np.zeros((m, t.size - k))
+        step[i] = dr
+        extra[:, k:] += foh_response(A, B, t[k:], step, xk)
+    return foh_response(A, B, t, U, x0) + extra
 
 
 @lru_cache(maxsize=32)
@@ -202,8 +252,8 @@ def simulate_linear(model, params=None, *, road, speed, duration, dt=1e-3, x0=No
                       for f in s.force_funcs], dtype=float).reshape(-1, t_run.size)
     sys = state_space(model, s.pset, road="displacement")
     U = np.vstack([r, u])
-    X = foh_response(np.asarray(sys.A), np.asarray(sys.B), t_run, U,
-                     np.concatenate([q0, p0]))
+    X = foh_with_jumps(np.asarray(sys.A), np.asarray(sys.B), t_run, U,
+                       np.concatenate([q0, p0]), s.road.jumps(float(t_run[-1])))
     keep = slice(None, None, substeps)
     states = X[:, keep]
     q, qd = states[:n], states[n:] + G @ s.r
