@@ -1290,3 +1290,49 @@ def test_sharp_step_is_applied_at_its_time(qc_model):
         x[after] = sol.sol(res.t[after]).T
         for k, name in enumerate(["z_s", "z_u"]):
             assert np.max(np.abs(res[name] - x[:, k])) < 1e-9 * np.ptp(x[:, k]), (name, x0)
+
+
+def test_inplane_rider_statics_and_modes(tmp_path_factory):
+    """motorcycle_inplane_rider on INPLANE's frame with a 92 kg rider on a seat l_r behind
+    the frame's CG: our Lagrangian adds the rider's vertical coordinate z_r and the seat
+    spring-damper's extension z_r - z_seat, z_seat = z - l_r sin(th) (the frame point
+    (x_G - l_r, z_G)); its second derivative vanishes at th = 0, so the seat preload adds
+    no geometric stiffness, but the rider's weight on the seat changes every other preload
+    (and so the fork's, shock's and weights' geometric terms)."""
+    rider = dict(m_r=92.0, k_r=61000.0, c_r=1900.0, l_r=0.21)
+    v = dict(INPLANE, **rider)
+    path = params_file(tmp_path_factory, "motorcycle_inplane_rider", "raked_rider", v)
+    eqs = inplane_equations()
+    zero = np.zeros(4)
+    Mx, Q0, _, gh, gs, gl = eqs(zero, zero, 0.0, 0.0)
+    seat = np.array([1.0, -v["l_r"], 0, 0])                 # grad z_seat at the static pose
+    F_seat = v["m_r"] * G
+    F = np.linalg.solve(np.vstack([gs, gl, gh]).T, -Q0 + F_seat * seat)
+    kt, ct = np.array([v["k_tf"], v["k_tr"]]), np.array([v["c_tf"], v["c_tr"]])
+
+    def forces(x, xd):
+        _, Q, heights, grads, _, _ = eqs(x, xd, F[0], F[1])
+        return Q + grads.T @ (F[2:] - kt * heights - ct * (grads @ xd))
+
+    step = 1e-30
+    K4 = -np.column_stack([forces(1j * step * e, zero).imag / step for e in np.eye(4)])
+    C4 = -np.column_stack([forces(zero, 1j * step * e).imag / step for e in np.eye(4)])
+    d = np.append(-seat, 1.0)                                # seat extension gradient
+    M = np.pad(Mx, ((0, 1), (0, 1)))
+    M[4, 4] = v["m_r"]
+    K = np.pad(K4, ((0, 1), (0, 1))) + v["k_r"] * np.outer(d, d)
+    C = np.pad(C4, ((0, 1), (0, 1))) + v["c_r"] * np.outer(d, d)
+    model = get_model("motorcycle_inplane_rider")
+    num = model.numeric(str(path))
+    # the statics: 1e-9 (four linear equations both ways)
+    for edge, force in zip(["K4", "K3", "K1", "K2"], F, strict=True):
+        assert float(num.static_forces[edge]) == pytest.approx(force, rel=1e-9), edge
+    assert float(num.static_forces["K5"]) == pytest.approx(F_seat, rel=1e-9)
+    # our matrices in motovert's (z_s, theta, z_uf, z_ur, z_r): 1e-8 of the largest entry
+    T = np.eye(5)
+    T[2, :4], T[3, :4] = gh[0], gh[1]
+    Ti = np.linalg.inv(T)
+    for ours, theirs in ((M, num.M), (C, num.C), (K, num.K)):
+        ours_q = Ti.T @ ours @ Ti
+        assert np.allclose(theirs, ours_q, rtol=0, atol=1e-8 * np.abs(ours_q).max())
+    check_modes(modal_analysis(model, str(path)), M, C, K)
