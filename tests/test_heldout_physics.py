@@ -1336,3 +1336,29 @@ def test_inplane_rider_statics_and_modes(tmp_path_factory):
         ours_q = Ti.T @ ours @ Ti
         assert np.allclose(theirs, ours_q, rtol=0, atol=1e-8 * np.abs(ours_q).max())
     check_modes(modal_analysis(model, str(path)), M, C, K)
+
+
+def test_bike_absolute_outputs_are_the_static_pose(bike_file):
+    """simulate(absolute=True) adds the static values: every load its preload, every
+    height its sag below the unloaded reference.  By hand: the axle loads split b : a, each
+    corner sinks by its spring's and its tyre's sag, the body's CG and pitch follow
+    linearly from the two corners (the linear model's small pitch)."""
+    v = BIKE
+    wb = v["a"] + v["b"]
+    bump = CosineBump(0.01, length=0.5, x0=0.5)
+    common = dict(road=bump, speed=10.0, duration=0.2)
+    absolute = simulate("motorcycle", str(bike_file), absolute=True, **common)
+    dynamic = simulate("motorcycle", str(bike_file), **common)
+    Fsf, Fsr = v["m_s"] * G * v["b"] / wb, v["m_s"] * G * v["a"] / wb
+    Ftf, Ftr = Fsf + v["m_uf"] * G, Fsr + v["m_ur"] * G
+    z_uf, z_ur = -Ftf / v["k_tf"], -Ftr / v["k_tr"]
+    z_front, z_rear = z_uf - Fsf / v["k_sf"], z_ur - Fsr / v["k_sr"]
+    ours = {"susp_force_front": Fsf, "susp_force_rear": Fsr, "tire_force_front": Ftf,
+            "tire_force_rear": Ftr, "z_uf": z_uf, "z_ur": z_ur, "z_front": z_front,
+            "z_rear": z_rear, "z_s": (v["b"] * z_front + v["a"] * z_rear) / wb,
+            "theta": (z_front - z_rear) / wb, "travel_front": -Fsf / v["k_sf"],
+            "travel_rear": -Fsr / v["k_sr"], "acc_s": 0.0}
+    for name, value in ours.items():
+        offset = absolute[name] - dynamic[name]
+        # sums of a few products: round-off, 1e-12 of the largest static value
+        assert np.allclose(offset, value, rtol=1e-10, atol=1e-12), name
