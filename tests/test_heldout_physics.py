@@ -88,10 +88,10 @@ def wk_weighting(f, kind="Wk"):
 
 # A grid for the RMS integrals: log-spaced from far below to far above every mode and
 # filter corner.  On it the trapezoid rule in ln f has a relative error ~ (d ln f)^2 / 12
-# times the integrand's curvature; 60 000 points over 10 decades give d ln f = 4e-4, far
-# below the tolerances used (the tails outside 1e-4..1e6 Hz carry < 1e-6 of each integral
+# times the integrand's curvature; 40 000 points over 9 decades give d ln f = 5e-4, far
+# below the tolerances used (the tails outside 1e-4..1e5 Hz carry < 1e-5 of each integral
 # for outputs that vanish at least like f at 0 and fall at least like 1/f^0.5 beyond).
-FGRID = np.logspace(-4, 6, 60_001)
+FGRID = np.logspace(-4, 5, 40_001)
 
 
 def rms_from_psd(f, psd):
@@ -444,11 +444,11 @@ def test_half_car_cli_bode_with_speed(half_file, capsys):
 
 
 # The delayed rear wheel makes the PSD ripple with period V/(a+b) in f (1.5-20 Hz here):
-# this grid keeps >= 8 points per ripple up to 1e4 Hz, beyond which every integrand here is
-# below 1e-8 of its peak (the accelerations fall like f^-2 above the wheel hops, the tyre
-# force without tyre damping like k_t^2 G ~ f^-2: its tail beyond 1e4 Hz is
-# k_t^2 Gd n0^2 V / 1e4 ~ 1e-6 of its variance).
-DGRID = np.logspace(-4, 4, 100_001)
+# this grid keeps >= 4 points per ripple up to 3e3 Hz, beyond which every integrand here is
+# below 1e-7 of its peak (the accelerations fall like f^-2 above the wheel hops, the tyre
+# force without tyre damping like k_t^2 G ~ f^-2: its tail beyond 3e3 Hz is
+# k_t^2 Gd n0^2 V / 3e3 ~ 1e-3 of its variance, 0.07 % of its RMS).
+DGRID = np.logspace(-3, math.log10(3e3), 40_001)
 
 
 @pytest.mark.parametrize("road_class, gd, speed", [("D", 1024e-6, 27.0), ("B", 64e-6, 6.0)])
@@ -501,13 +501,13 @@ def test_half_car_ride_cli_json(half_file, capsys):
 
 # ------------------------------------------ 3. time histories, with a tyre that lifts off
 
-def integrate_piecewise(rhs, x0, breaks, t_out, events=()):
+def integrate_piecewise(rhs, x0, breaks, t_out, events=(), rtol=1e-11):
     """solve_ivp from one break (a road kink, a contact change) to the next, so no step
     straddles a discontinuity of the right-hand side's derivative; tight tolerances."""
     t0, x, ts, xs = breaks[0], np.asarray(x0, float), [], []
     for t1 in breaks[1:]:
         while t0 < t1:
-            sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=1e-11, atol=1e-13,
+            sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=rtol, atol=rtol * 1e-2,
                             dense_output=True, events=list(events))
             last = sol.t[-1] + (1e-12 if sol.t[-1] == breaks[-1] else 0.0)
             inside = t_out[(t_out >= t0) & (t_out <= last)]
@@ -984,11 +984,11 @@ def test_inplane_bump_with_lift_off(tmp_path_factory):
                    dt=1e-3, nonlinear=True, rtol=1e-9, atol=1e-12)
     breaks = sorted({0.0, x0 / V, (x0 + L) / V, x0 / V + delay, (x0 + L) / V + delay, T})
     t, x = integrate_piecewise(rhs, np.zeros(8), breaks, res.t,
-                               events=[contact(0), contact(1)])
+                               events=[contact(0), contact(1)], rtol=1e-10)
     assert np.array_equal(t, res.t)
     heights = np.array([eqs(xi[:4], xi[4:], 0.0, 0.0)[2] for xi in x])
     ours = {"z_s": x[:, 0], "theta": x[:, 1], "z_uf": heights[:, 0], "z_ur": heights[:, 1]}
-    # both integrators at rtol 1e-9 (ours 1e-11), the contact changes as events in both:
+    # both integrators at rtol 1e-9 (ours 1e-10), the contact changes as events in both:
     # 1e-6 of each signal's range
     for name, ref in ours.items():
         assert np.max(np.abs(res[name] - ref)) < 1e-6 * np.ptp(ref), name
