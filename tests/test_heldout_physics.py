@@ -1362,3 +1362,24 @@ def test_bike_absolute_outputs_are_the_static_pose(bike_file):
         offset = absolute[name] - dynamic[name]
         # sums of a few products: round-off, 1e-12 of the largest static value
         assert np.allclose(offset, value, rtol=1e-10, atol=1e-12), name
+
+
+def test_bike_cli_bode_per_wheel(bike_file, capsys):
+    """Without --speed: each wheel's road on its own (inputs road_front, road_rear)."""
+    assert main(["bode", "--params", str(bike_file), "--outputs", "theta", "travel_rear",
+                 "tire_force_rear", "--fmin", "0.3", "--fmax", "60", "--points", "50",
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    f = np.array(data["freq_hz"])
+    w = 2 * np.pi * f
+    v = BIKE
+    M, C, K, Er, Ev = bike_matrices(v)
+    for j, wheel in enumerate(["road_front", "road_rear"]):
+        X = complex_solve(M, C, K, Er[None, :, j] + 1j * w[:, None] * Ev[None, :, j], w)
+        rear_road = 1.0 if wheel == "road_rear" else 0.0
+        ours = {"theta": X[:, 1], "travel_rear": X[:, 0] - v["b"] * X[:, 1] - X[:, 3],
+                "tire_force_rear": (v["k_tr"] + 1j * w * v["c_tr"]) * (rear_road - X[:, 3])}
+        for name, h in ours.items():
+            # 1e-9 relative (a 4x4 solve), the JSON's floats printed with repr
+            assert np.allclose(data["magnitude"][name][wheel], np.abs(h), rtol=1e-9,
+                               atol=1e-12 * np.abs(h).max()), (name, wheel)
