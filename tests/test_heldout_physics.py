@@ -683,8 +683,10 @@ def test_chain_ride_at_the_rider(chain_model, capsys):
     # 0.5 %: quadrature and tails, as for the quarter car (every output converges here)
     assert data["rms"]["acc_r"] == pytest.approx(rms_from_psd(FGRID, acc_r), rel=5e-3)
     assert data["rms"]["tire_force"] == pytest.approx(rms_from_psd(FGRID, tyre), rel=5e-3)
-    assert data["weighted_acc_wk"] == pytest.approx(
-        rms_from_psd(FGRID, wk_weighting(FGRID)**2 * acc_r), rel=5e-3)
+    a_w = rms_from_psd(FGRID, wk_weighting(FGRID)**2 * acc_r)
+    assert data["weighted_acc_wk"] == pytest.approx(a_w, rel=5e-3)
+    # ISO 2631-1 6.3.2: the estimated VDV 1.4 a_w T^(1/4), T the exposure (3600 s)
+    assert data["vdv_estimated"] == pytest.approx(1.4 * a_w * 3600.0**0.25, rel=5e-3)
     static = (v["m_r"] + v["m_b"] + v["m_w"]) * G
     ratio = next(iter(data["tire_load_ratio"].values()))
     assert ratio == pytest.approx(rms_from_psd(FGRID, tyre) / static, rel=5e-3)
