@@ -194,14 +194,14 @@ def _aberth(z, newton):
     z_j's own conjugate pulls as ``1 / (2 i Im z_j)``.
     """
     n = z.shape[-1]
-    x, r2 = z.real[:, None, :], (z.real**2 + z.imag**2)[:, None, :]  # of z_k
-    zj = z[:, :, None]
-    q = zj * (zj - 2 * x) + r2  # (b, j, k)
-    dq = 2 * (zj - x)
-    pull = (dq * np.conj(q) / (q.real**2 + q.imag**2))  # numpy's complex division: ~8x slower
-    pull[:, np.arange(n), np.arange(n)] = 0
-    own = 0.5j / z.imag  # 1 / (z - conj z) = 1 / (2 i Im z) = -i / (2 Im z)
-    return newton / (1 - newton * (pull.sum(axis=-1) - own))
+    x2, r2 = 2 * z.real, z.real**2 + z.imag**2
+    pull = -0.5j / z.imag  # 1 / (z - conj z) = 1 / (2 i Im z)
+    for k in range(n):  # (b, n) arrays: a third faster than one (b, n, n) array
+        q = z * (z - x2[:, k:k + 1]) + r2[:, k:k + 1]
+        term = (2 * z - x2[:, k:k + 1]) * np.conj(q) / (q.real**2 + q.imag**2)  # q' / q
+        term[:, k] = 0  # z_k itself (0 / 0)
+        pull = pull + term
+    return newton / (1 - newton * pull)
 
 
 def _certify(z, p, dp, scale):
