@@ -154,9 +154,14 @@ def _block_roots(z, coef, scale):
             coef, scale = coef[:, keep], scale[:, keep]
             if not rows.size:
                 break
-        close = np.all(np.abs(newton) <= _CLOSE * np.abs(z), axis=-1)
+        close = np.all(_square(newton) <= _CLOSE**2 * _square(z), axis=-1)
         z = z - _aberth(z, newton)
     return roots, certified
+
+
+def _square(z):
+    """|z|^2 without the square root (or the overflow guard) of numpy's complex abs."""
+    return z.real**2 + z.imag**2
 
 
 def _horner(coef, z):
@@ -223,8 +228,9 @@ def _certify(z, p, dp, scale):
     ok = np.all((radius <= _ACCURACY * np.abs(z)) & (z.imag - radius > _REAL * top), axis=-1)
     # disjoint disks: z_i apart from z_j (i != j) and from every conjugate (the conjugate of
     # z_i itself is covered above: Im z_i > R_i)
-    apart = radius[:, :, None] + radius[:, None, :]
-    other = ~np.eye(n, dtype=bool)
-    ok &= np.all((np.abs(z[:, :, None] - z[:, None, :]) > apart) | ~other, axis=(-2, -1))
-    ok &= np.all(np.abs(z[:, :, None] - np.conj(z[:, None, :])) > apart, axis=(-2, -1))
+    for k in range(n):
+        apart = radius + radius[:, k:k + 1]
+        clear = np.abs(z - z[:, k:k + 1]) > apart
+        clear[:, k] = True
+        ok &= np.all(clear & (np.abs(z - np.conj(z[:, k:k + 1])) > apart), axis=-1)
     return z, ok & np.all(np.isfinite(z), axis=-1)
