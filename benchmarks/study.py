@@ -40,9 +40,10 @@ VARY = {"k_sf": "normal:20000:1500", "c_sr": "lognormal:1800:0.2", "m_s": "unifo
 
 
 def _samples(model, n, seed=0, keys=("k_sf", "k_sr", "c_sf", "c_sr", "m_s", "I_y")):
+    """Log-normal 10 % spreads of the keys the model has (all six on the motorcycle)."""
     rng = np.random.default_rng(seed)
     base = model.values()
-    return {k: base[k] * np.exp(0.1 * rng.standard_normal(n)) for k in keys}
+    return {k: base[k] * np.exp(0.1 * rng.standard_normal(n)) for k in keys if k in base}
 
 
 #: CPU seconds of every _timed call, in order (the machine is shared: wall time varies with
@@ -57,13 +58,13 @@ def _timed(fn):
     return time.perf_counter() - t, out
 
 
-def modal_row(n, repeat=1, loop_n=200):
+def modal_row(n, repeat=1, loop_n=200, model_name="motorcycle"):
     """(batch s, eigvals s, loop-per-set s, batch CPU s, eigvals CPU s): best of ``repeat``,
     the batch and the baseline interleaved (the load of the shared machine changes)."""
     from motovert.modal import modal_analysis, modal_batch
     from motovert.models import get_model
 
-    model = get_model("motorcycle")
+    model = get_model(model_name)
     samples = _samples(model, n)
     modal_batch(model, samples={k: v[:100] for k, v in samples.items()})  # compile once
     numeric = model.linear.evaluate({**model.values(), **samples})
@@ -170,6 +171,8 @@ def dask_rows(n, overhead_tasks=400):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--modal-n", type=int, default=100_000)
+    p.add_argument("--modal-model", default="motorcycle",
+                   help="the model of the modal row (e.g. motorcycle_inplane: a coupled M)")
     p.add_argument("--ride-n", type=int, default=10_000)
     p.add_argument("--ride-loop", type=int, default=50)
     p.add_argument("--memory-sizes", type=int, nargs="+", default=[100_000, 1_000_000])
@@ -189,8 +192,9 @@ def main(argv=None):
 
 def _rows(a):
     if "modal" not in a.skip:
-        t_batch, t_eig, t_one = modal_row(a.modal_n, a.repeat)
-        print(f"modal_batch of {a.modal_n} sets (matrices built): {t_batch:.2f} s; numpy "
+        t_batch, t_eig, t_one = modal_row(a.modal_n, a.repeat, model_name=a.modal_model)
+        print(f"modal_batch of {a.modal_n} {a.modal_model} sets (matrices built): "
+              f"{t_batch:.2f} s; numpy "
               f"eigvals on prebuilt state matrices: {t_eig:.2f} s; ratio {t_batch / t_eig:.2f}x "
               f"(goal <= 1.5x); loop of modal_analysis {t_one * 1e3:.2f} ms/set "
               f"({t_one * a.modal_n / t_batch:.0f}x the batch)")
