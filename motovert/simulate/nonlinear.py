@@ -250,7 +250,10 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
         :mod:`motovert.simulate._integrate`) unless ``solver_loop``.
     rtol, atol : float, optional
         Relative and absolute tolerances of ``solve_ivp`` (defaults 1e-6 and 1e-9 [m,
-        rad, m/s]: relative errors of the outputs of order 1e-6).
+        rad, m/s]).  These are per-step tolerances: the global error grows over a run,
+        most through a lift-off and landing (measured on a quarter car flying off a
+        bump: ~4e-5 of an output's range, ~5e-4 pointwise, at the defaults; ~5e-8 of
+        the range at ``rtol=1e-9``).
     max_step : float, optional
         Largest integration step [s] (default dt, so no road feature is stepped over).
         Like dt it must resolve the road, max_step <= 1 / (10 f): a larger one is
