@@ -66,28 +66,41 @@ def number(label, unit, *, kind=float, low=None, high=None, low_open=False):
 
     def parse(text):
         text = str(text).strip()
+        # a whole number written as one is read exactly: through a float, a printed
+        # 128-bit study seed would come back rounded and redo a different run
+        exact = kind is int and text.lstrip("+-").isdigit() and len(text) < 4000
         try:
-            value = float(text)
+            value = int(text) if exact else float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{label} must be {what} [{unit}], got "
-                                             f"{text!r}") from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{label} must be finite [{unit}], got {text}")
-        if kind is int:
+                                             f"{text!r:.60}") from None
+        if not exact and not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{label} must be finite [{unit}], got {text:.60}")
+        if kind is int and not exact:
             if not value.is_integer():
                 raise argparse.ArgumentTypeError(f"{label} must be {what} [{unit}], got "
                                                  f"{text!r}")
             value = int(value)
+        shown = text if kind is int and not exact else repr(value)  # 1e300, not 300 digits
         if low is not None and (value <= low if low_open else value < low):
             raise argparse.ArgumentTypeError(
-                f"{label} must be {'>' if low_open else '>='} {low:g} [{unit}], got {value!r}")
+                f"{label} must be {'>' if low_open else '>='} {_bound(low, kind)} [{unit}], "
+                f"got {shown}")
         if high is not None and value > high:
-            raise argparse.ArgumentTypeError(f"{label} must be <= {high:g} [{unit}], got "
-                                             f"{value!r}")
+            raise argparse.ArgumentTypeError(f"{label} must be <= {_bound(high, kind)} "
+                                             f"[{unit}], got {shown}")
         return value
 
     parse.__name__ = label
     return parse
+
+
+def _bound(limit, kind):
+    """A range limit as the user types it: whole numbers in full (a seed's 4294967295, not
+    4.29497e+09), others short."""
+    if kind is int and float(limit).is_integer():
+        return str(int(limit))
+    return f"{limit:g}"
 
 
 def model_name(text):

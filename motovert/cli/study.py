@@ -47,7 +47,8 @@ def register(sub):
                    default=DEFAULT_SPEED_M_S, metavar="V",
                    help=f"forward speed of the ride metrics [m/s] (default "
                         f"{DEFAULT_SPEED_M_S:g})")
-    p.add_argument("--seed", type=number("seed", "-", kind=int, low=0), default=None,
+    p.add_argument("--seed", type=number("seed", "-", kind=int, low=0, high=2**128 - 1),
+                   default=None,
                    metavar="S", help="seed of the samples (default: a fresh one, printed)")
     p.add_argument("--chunk-size", type=number("chunk size", "samples", kind=int, low=1),
                    default=None, metavar="N",
