@@ -54,3 +54,51 @@ def test_a_printed_study_seed_redoes_the_same_run(capsys):
 ])
 def test_whole_number_limits_are_printed_in_full(capsys, argv, message):
     assert message in _one_line(capsys, argv)
+
+
+# ------------------------------------------------------ study distributions from the API
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    # were accepted, then ran a study of negative spreads or crashed deep in NumPy
+    (lambda d: d.Normal(2e4, -2), "normal distribution std must be > 0 [the parameter's "
+                                  "unit], got -2.0"),
+    (lambda d: d.Normal(float("nan"), 2), "normal distribution mean must be finite"),
+    (lambda d: d.Normal("a", 2), "normal distribution mean must be a real number [the "
+                                 "parameter's unit], got 'a'"),
+    (lambda d: d.Uniform(2e4, 1e4), "uniform distribution lo must be < hi [the parameter's "
+                                    "unit], got 20000 and 10000"),
+    (lambda d: d.Uniform(1e4, float("inf")), "uniform distribution hi must be finite"),
+    (lambda d: d.LogNormal(0, 1), "lognormal distribution median must be > 0"),
+    (lambda d: d.LogNormal(2e4, -1), "lognormal distribution sigma_ln must be > 0"),
+    (lambda d: d.Values([]), "values distribution values must hold one or more numbers"),
+    (lambda d: d.Values("abc"), "values distribution values must be a list of numbers"),
+    (lambda d: d.Values(None), "values distribution values must be a list of numbers"),
+    (lambda d: d.Values([2e4, float("nan")]), "values distribution value 2 must be finite"),
+    (lambda d: d.Values([True, 2e4]), "values distribution value 1 must be a real number"),
+])
+def test_distribution_objects_check_their_arguments(make, message):
+    from motovert import study
+    from motovert.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        make(study)
+    assert message in str(info.value)
+
+
+def test_values_are_kept_as_a_tuple_of_floats():
+    from motovert.study import Values
+
+    assert Values([1, 2.5]).values == (1.0, 2.5)
+    assert hash(Values(iter([1, 2]))) == hash(Values((1.0, 2.0)))  # frozen, hashable
+
+
+@pytest.mark.parametrize("spec", ["normal:1e308:1e308", "lognormal:1000:1000",
+                                  "uniform:-1.7e308:1.7e308"])
+def test_draws_beyond_the_float_range_are_failed_samples(capsys, spec):
+    # these stopped the study with "failed numerically (RuntimeWarning: overflow ...)";
+    # a draw that is not a physical value is a failed sample, as the guide says
+    argv = ["study", "--samples", "8", "--seed", "1", "--vary", f"k_sf={spec}", "--json"]
+    assert main(argv) == 0
+    result = _strict_json(capsys.readouterr().out)
+    assert result["failed"] == 8 and sum(result["failures"].values()) == 8

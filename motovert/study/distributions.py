@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motovert._validate import check_positive, check_real
 from motovert.errors import InputError, ParameterError
 
 __all__ = ["Normal", "Uniform", "LogNormal", "Values", "parse_distribution", "parse_vary",
@@ -35,6 +36,20 @@ def _ndtri(u):
     return ndtri(u)
 
 
+#: The unit of a distribution's arguments, which it does not know: its parameter's.
+_UNIT = "the parameter's unit"
+
+
+def _real(value, name, dist):
+    return check_real(value, name, _UNIT, label=f"{dist} distribution", error=InputError)
+
+
+def _positive(value, name, dist):
+    return check_positive(value, name, _UNIT, label=f"{dist} distribution", error=InputError)
+
+
+
+
 @dataclass(frozen=True)
 class Normal:
     """Normal distribution: ``mean`` and ``std`` (> 0) in the parameter's unit."""
@@ -42,8 +57,13 @@ class Normal:
     mean: float
     std: float
 
+    def __post_init__(self):
+        object.__setattr__(self, "mean", _real(self.mean, "mean", "normal"))
+        object.__setattr__(self, "std", _positive(self.std, "std", "normal"))
+
     def ppf(self, u):
-        return self.mean + self.std * _ndtri(u)
+        with np.errstate(over="ignore"):  # a draw beyond the float range: inf, a failure
+            return self.mean + self.std * _ndtri(u)
 
     def support(self):
         return (-math.inf, math.inf)
@@ -59,8 +79,19 @@ class Uniform:
     lo: float
     hi: float
 
+    def __post_init__(self):
+        lo, hi = _real(self.lo, "lo", "uniform"), _real(self.hi, "hi", "uniform")
+        if not lo < hi:
+            raise InputError(f"uniform distribution lo must be < hi [{_UNIT}], got {lo:g} and "
+                             f"{hi:g}")
+        object.__setattr__(self, "lo", lo)
+        object.__setattr__(self, "hi", hi)
+
     def ppf(self, u):
-        return self.lo + (self.hi - self.lo) * np.asarray(u)
+        u = np.asarray(u)
+        if math.isfinite(self.hi - self.lo):
+            return self.lo + (self.hi - self.lo) * u
+        return self.lo * (1 - u) + self.hi * u  # a range wider than the largest float
 
     def support(self):
         return (self.lo, self.hi)
@@ -76,8 +107,13 @@ class LogNormal:
     median: float
     sigma_ln: float
 
+    def __post_init__(self):
+        object.__setattr__(self, "median", _positive(self.median, "median", "lognormal"))
+        object.__setattr__(self, "sigma_ln", _positive(self.sigma_ln, "sigma_ln", "lognormal"))
+
     def ppf(self, u):
-        return self.median * np.exp(self.sigma_ln * _ndtri(u))
+        with np.errstate(over="ignore"):  # a draw beyond the float range: inf, a failure
+            return self.median * np.exp(self.sigma_ln * _ndtri(u))
 
     def support(self):
         return (0.0, math.inf)
@@ -91,6 +127,17 @@ class Values:
     """A list of values, each equally likely (``u`` in [k/K, (k+1)/K) picks value k)."""
 
     values: tuple
+
+    def __post_init__(self):
+        values = self.values
+        if isinstance(values, (str, bytes, Mapping)) or not hasattr(values, "__iter__"):
+            raise InputError(f"values distribution values must be a list of numbers [{_UNIT}], "
+                             f"got {values!r:.60}")
+        values = tuple(_real(v, f"value {i + 1}", "values") for i, v in enumerate(values))
+        if not values:
+            raise InputError(f"values distribution values must hold one or more numbers "
+                             f"[{_UNIT}], got none")
+        object.__setattr__(self, "values", values)
 
     def ppf(self, u):
         k = np.minimum((np.asarray(u) * len(self.values)).astype(int), len(self.values) - 1)
