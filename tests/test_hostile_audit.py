@@ -102,3 +102,82 @@ def test_draws_beyond_the_float_range_are_failed_samples(capsys, spec):
     assert main(argv) == 0
     result = _strict_json(capsys.readouterr().out)
     assert result["failed"] == 8 and sum(result["failures"].values()) == 8
+
+
+# --------------------------------------------- suspension hardware too stiff for doubles
+
+
+SPORT_BIKE = """model = "motorcycle"
+m_s = 230.0
+I_y = 55.0
+m_uf = 16.0
+m_ur = 22.0
+a = 0.68
+b = 0.72
+k_sf = 20000.0
+k_sr = 24000.0
+c_sf = 1400.0
+c_sr = 1800.0
+k_tf = 160000.0
+k_tr = 190000.0
+"""
+
+
+@pytest.mark.parametrize(("table", "culprit", "rule"), [
+    # a bump stop of 1e200 N/m: the tangent set is the plain bike, so it passed; then the
+    # nonlinear run died of "internal error: ValueError: math domain error" (exit 70) and
+    # the equivalent linearisation "failed numerically"
+    ("[bump_stops.front]\nclearance = 0.0001\nk = 1e200\n", "k_sf = 1e+200",
+     "exceeds 1e+150 in magnitude"),
+    # 1e150 N/m: "internal error: RuntimeError: Failed to converge after 100 iterations"
+    ("[bump_stops.front]\nclearance = 0.04\nk = 1e150\n", "k_sf = 1e+150",
+     "more than the 1e+06 whose modes double precision resolves"),
+    # a damper curve whose last segment is 1e307 N s/m (its tangent at 0 is 1000)
+    ("[curves.damper_front]\nvelocity = [-1, 0, 1, 1.0000001]\nforce = [-1000, 0, 1000, "
+     "1e300]\n", "c_sf = 1e+307", "exceeds 1e+150"),
+])
+@pytest.mark.parametrize("command", [
+    ["simulate", "--road", "bump", "--nonlinear", "--duration", "0.5"],
+    ["modes", "--linearise", "equivalent"],
+])
+def test_hardware_too_stiff_for_double_precision_is_bad_input(tmp_path, capsys, table,
+                                                              culprit, rule, command):
+    path = tmp_path / "stiff.toml"
+    path.write_text(SPORT_BIKE + table)
+    line = _one_line(capsys, command + ["--params", str(path)])
+    assert ("motorcycle parameter set 'stiff.toml' at the stiffest state of its suspension "
+            f"hardware ({culprit}: the steepest curve segments, bump stops in contact) is too "
+            "extreme for double precision") in line
+    assert rule in line
+
+
+def test_the_stiffest_state_adds_the_stop_to_the_steepest_spring_segment():
+    from motovert.models import get_model
+    from motovert.models.parameters import ParameterSet
+
+    bike = get_model("motorcycle")
+    pset = ParameterSet.from_toml(bike.schema, SPORT_BIKE + (
+        "[curves.spring_front]\ndeflection = [-0.03, 0.0, 0.04, 0.07]\n"
+        "force = [-720, 0.0, 1000, 2500]\n"  # slopes 24000, 25000, 50000 N/m
+        "[bump_stops.front]\nclearance = 0.05\nk = 4e5\nextension_clearance = 0.02\n"
+        "k_top = 6e5\n"                       # the top-out spring is the stiffer stop
+        "[curves.damper_rear]\nvelocity = [-1, 0, 0.3, 1]\nforce = [-500, 0, 900, 1600]\n"))
+    stiff = pset.hardware.stiffest(pset.to_dict())
+    # slopes by hand: 50000 + 600000 N/m; damper 900/0.3 = 3000 > 500 > 700/0.7 = 1000
+    assert stiff == pytest.approx({"k_sf": 650000.0, "c_sr": 3000.0}, rel=1e-12)
+    bike.numeric(pset)  # an ordinary bike at its stiffest is well posed
+
+
+def test_a_diverged_integrator_state_is_a_convergence_error():
+    import math
+
+    import numpy as np
+
+    from motovert.errors import ConvergenceError
+    from motovert.simulate._integrate import run_compiled
+
+    # math.sin(inf) raises ValueError, which reached the user as an internal error (70)
+    with pytest.raises(ConvergenceError, match="the RK45 integrator diverged: the state left "
+                                               "the floating-point range at t = 0 s"):
+        run_compiled(lambda t, y: np.array([math.sin(y[0])]), lambda t, y: 0, 0.0, 1.0,
+                     [np.inf], method="RK45", rtol=1e-6, atol=1e-9, max_step=0.5)

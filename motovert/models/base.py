@@ -330,7 +330,26 @@ class VehicleModel:
             numeric = self.linear.evaluate(values)
         check_well_posed(numeric, what=f"{self.name} parameter set {pset.name!r}",
                          values=values, reference=self.default_values, schema=self.schema)
+        if pset.hardware and not arrays:
+            self._check_stiffest(pset, values)
         return numeric
+
+    def _check_stiffest(self, pset, values):
+        """The rules of :func:`check_well_posed` at the stiffest state of the set's hardware
+        (steepest curve segments, stops in contact), which the nonlinear simulation
+        reaches: a bump stop of 1e200 N/m passes the tangent check, then the integrator
+        diverges and the equivalent linearisation overflows."""
+        stiff = {k: v for k, v in pset.hardware.stiffest(values).items() if v != values[k]}
+        if not stiff:
+            return
+        values = {**values, **stiff}
+        with np.errstate(over="ignore", invalid="ignore"):
+            numeric = self.linear.evaluate(values)
+        at = ", ".join(f"{k} = {v:.6g}" for k, v in stiff.items())
+        check_well_posed(numeric, what=f"{self.name} parameter set {pset.name!r} at the "
+                         f"stiffest state of its suspension hardware ({at}: the steepest "
+                         "curve segments, bump stops in contact)", values=values,
+                         reference=self.default_values, schema=self.schema)
 
     def _check_sets(self, values, keys):
         """The schema's whole-set check (e.g. a geometry that makes no bike) on every set of

@@ -96,6 +96,10 @@ def run_compiled(f, solout, t0, t1, y0, *, method, rtol, atol, max_step):
         try:
             return f(t, y)
         except BaseException as exc:  # noqa: B036 - re-raised below, after the solver
+            if not np.all(np.isfinite(y)):  # math.sin(inf) and the like: a diverged state
+                raised.append(ConvergenceError(
+                    f"the {method} integrator diverged: the state left the floating-point "
+                    f"range at t = {t:.6g} s; check the parameters and the road"))
             raised.append(exc)
             return np.zeros_like(y)
 

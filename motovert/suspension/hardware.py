@@ -81,6 +81,20 @@ class Corner:
             out[self.damper_key] = self.damper.tangent()
         return out
 
+    def stiffest(self, k, c):
+        """``{key: value}`` of the stiffest state the corner reaches: the steepest segments of
+        its curves and its stops in contact (``k`` [N/m], ``c`` [N s/m] the linear values,
+        used without a curve).  The nonlinear simulation passes through it, so the linear
+        model there must be one double precision resolves too."""
+        out = {}
+        if self.spring is not None or self.stop is not None:
+            spring = k if self.spring is None else max(self.spring.slopes)
+            stops = [] if self.stop is None else [self.stop.k, self.stop.k_top or 0.0]
+            out[self.spring_key] = spring + max(stops, default=0.0)
+        if self.damper is not None:
+            out[self.damper_key] = max(self.damper.slopes)
+        return out
+
 
 @dataclass(frozen=True)
 class Hardware:
@@ -97,6 +111,14 @@ class Hardware:
         out = {}
         for corner in self.corners.values():
             out.update(corner.tangents())
+        return out
+
+    def stiffest(self, values):
+        """``{key: value}`` of every corner at its stiffest (:meth:`Corner.stiffest`);
+        ``values`` are the set's linear values."""
+        out = {}
+        for corner in self.corners.values():
+            out.update(corner.stiffest(values[corner.spring_key], values[corner.damper_key]))
         return out
 
     def to_toml(self):
