@@ -181,3 +181,48 @@ def test_a_diverged_integrator_state_is_a_convergence_error():
                                                "the floating-point range at t = 0 s"):
         run_compiled(lambda t, y: np.array([math.sin(y[0])]), lambda t, y: 0, 0.0, 1.0,
                      [np.inf], method="RK45", rtol=1e-6, atol=1e-9, max_step=0.5)
+
+
+# ------------------------------------------------------ API arguments that crashed or hung
+
+
+def _hardware_set(tmp_path):
+    path = tmp_path / "damper.toml"
+    path.write_text(SPORT_BIKE + "[curves.damper_front]\nvelocity = [-1, 0, 1]\n"
+                                 "force = [-500, 0, 1500]\n")
+    return str(path)
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    # TypeError: ride_response() got an unexpected keyword argument 'bogus'
+    (lambda eq, p: eq.equivalent_linearisation("motorcycle", p, bogus=1),
+     "unknown ride option(s) 'bogus' of the equivalent linearisation; valid: bound, "),
+    # IndexError: list index out of range
+    (lambda eq, p: eq.equivalent_sweep("motorcycle", p, road_classes=""),
+     "equivalent_sweep needs one or more road classes and speeds [m/s], got 0 and 1"),
+    (lambda eq, p: eq.equivalent_sweep("motorcycle", p, speeds=[]),
+     "needs one or more road classes and speeds [m/s], got 5 and 0"),
+    # TypeError: 'NoneType' object is not iterable
+    (lambda eq, p: eq.equivalent_sweep("motorcycle", p, road_classes=None),
+     "road_classes must be ISO 8608 classes ('ABC' or a list), got None"),
+    (lambda eq, p: eq.equivalent_sweep("motorcycle", p, road_classes="AZ"),
+     "unknown ISO 8608 road class 'Z'"),
+])
+def test_equivalent_linearisation_arguments(tmp_path, call, message):
+    from motovert.errors import InputError
+    from motovert.suspension import equivalent
+
+    with pytest.raises(InputError) as info:
+        call(equivalent, _hardware_set(tmp_path))
+    assert message in str(info.value)
+
+
+def test_tune_refuses_a_sweep_it_cannot_finish():
+    from motovert.analysis.tuning import tune
+    from motovert.errors import InputError
+
+    # n_points = 10**9 allocated gigabytes and ran for ever
+    with pytest.raises(InputError, match=r"number of epsilon levels n_points must be <= 1000 "
+                                         r"\[-\] \(each is one constrained optimisation\), "
+                                         r"got 1000000000"):
+        tune("quarter_car", n_points=10**9)

@@ -63,6 +63,9 @@ GENERIC_STROKES_M = (0.080, 0.080)
 DEFAULT_BOUND_FACTORS = (0.5, 2.0)
 #: Default number of epsilon levels between (and including) the anchors.
 DEFAULT_POINTS = 7
+#: Most epsilon levels: each is one constrained optimisation (about 0.1-1 s), so 1000 is
+#: already minutes; a hostile 10**9 allocated gigabytes and ran for ever.
+MAX_POINTS = 1000
 #: Safety margin of the travel and epsilon constraints in ln units (a point the solver
 #: returns then satisfies them strictly, not to its tolerance).
 _MARGIN = 1e-7
@@ -393,7 +396,8 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
         Usable stroke [m] (default :data:`DEFAULT_STROKES_M`); a one-wheel model's
         suspension is its front.
     n_points : int
-        Epsilon levels of the sweep, anchors included (>= 2, default 7).
+        Epsilon levels of the sweep, anchors included (2 to :data:`MAX_POINTS` = 1000,
+        default 7).
 
     Returns
     -------
@@ -424,6 +428,9 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
     vary = _check_vary(model, vary)
     box_p = _check_bounds(model, vary, values, bounds)
     n_points = check_count(n_points, "n_points", 2)
+    if n_points > MAX_POINTS:
+        raise InputError(f"number of epsilon levels n_points must be <= {MAX_POINTS} [-] (each "
+                         f"is one constrained optimisation), got {n_points}")
     strokes = _strokes(model, gradient, stroke_front, stroke_rear)
     gradient.check(values)
     for corner in ({k: lo for k, (lo, _) in box_p.items()},

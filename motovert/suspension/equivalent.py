@@ -378,6 +378,7 @@ def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, 
     ConvergenceError
         If the iteration has not converged after ``max_iter`` iterations.
     """
+    _check_ride_options(ride_options)
     model = as_model(model)
     pset = model.params(params)
     if pset.hardware is None:
@@ -420,6 +421,25 @@ def equivalent_linearisation(model, params=None, *, road_class="C", speed=20.0, 
                            f"tol = {tol:g})")
 
 
+#: Options of :func:`motovert.ride.ride_response` the linearisation sets itself.
+_OWN_RIDE_OPTIONS = ("outputs", "wheelbase", "road_class", "speed", "gd_n0")
+
+
+def _check_ride_options(options):
+    """Refuse a ``**ride_options`` key that ride_response does not take, or that the
+    linearisation sets itself (a TypeError deep in the first iteration otherwise)."""
+    import inspect
+
+    from motovert.ride import ride_response
+
+    valid = [p for p in inspect.signature(ride_response).parameters
+             if p not in ("system_or_model", "params") + _OWN_RIDE_OPTIONS]
+    unknown = sorted(k for k in options if k not in valid)
+    if unknown:
+        raise InputError(f"unknown ride option(s) {', '.join(map(repr, unknown))} of the "
+                         f"equivalent linearisation; valid: {', '.join(valid)}")
+
+
 def _zero_rms(edges):
     return {c: {"velocity": 0.0, "deflection": 0.0} for c in edges}
 
@@ -434,9 +454,19 @@ def equivalent_sweep(model, params=None, *, road_classes="ABCDE", speeds=(20.0,)
         speeds)}`` [N/m or N s/m], with ``tangent`` ``{key: value}`` and ``units``
         ``{key: unit}``; plot it with :func:`motovert.plotting.suspension.equivalent_plot`.
     """
+    from motovert.excitation.iso8608 import road_class
+
+    if not isinstance(road_classes, (str, list, tuple)):
+        raise InputError(f"road_classes must be ISO 8608 classes ('ABC' or a list), got "
+                         f"{road_classes!r:.60}")
     classes = list(road_classes)
+    for c in classes:
+        road_class(c)  # an unknown class is refused before the first linearisation
     speeds = [check_positive(v, "V", "m/s", label="forward speed", error=InputError)
               for v in np.atleast_1d(speeds)]
+    if not classes or not speeds:
+        raise InputError(f"equivalent_sweep needs one or more road classes and speeds [m/s], "
+                         f"got {len(classes)} and {len(speeds)}")
     results = [[equivalent_linearisation(model, params, road_class=c, speed=v, **options)
                 for v in speeds] for c in classes]
     keys = list(results[0][0].coefficients)
