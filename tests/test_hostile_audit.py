@@ -226,3 +226,39 @@ def test_tune_refuses_a_sweep_it_cannot_finish():
                                          r"\[-\] \(each is one constrained optimisation\), "
                                          r"got 1000000000"):
         tune("quarter_car", n_points=10**9)
+
+
+# ------------------------------------------- the user guide's own vehicle, actively damped
+
+
+def test_lqr_on_a_graph_model_weighs_its_tyre_deflection():
+    import numpy as np
+
+    from motovert.active import lqr_design, relative_model
+    from motovert.models.custom import model_from_graph
+    from motovert.models.quarter_car import SETS, quarter_car_graph
+
+    # the built-in quarter car's graph as a user model: its corner is read off the graph,
+    # and the LQR failed ("output(s) 'tire_defl_force' are not available") because the
+    # tyre-deflection rows were made for the built-in models' corners only
+    mine = model_from_graph(quarter_car_graph(), name="my_qc", sets={"sport": SETS["sport"][0]})
+    rel = relative_model(mine)
+    # independent: the tyre's own across variable z_u - road (a graph output), negated
+    C, Dw, Du = rel.rows(["tire_defl_force"])
+    C_t, Dw_t, Du_t = rel.rows(["across_K_t"])
+    assert np.array_equal(C, -C_t) and not Dw.any() and not Du.any()
+    # the same design as the hand-named built-in corner (same matrices, same weights)
+    assert np.array_equal(lqr_design(mine).K, lqr_design("quarter_car").K)
+
+
+def test_the_user_guide_rider_quarter_car_takes_every_controller(tmp_path, capsys):
+    import re
+    from pathlib import Path
+
+    guide = (Path(__file__).parents[1] / "docs" / "user_guide.md").read_text(encoding="utf-8")
+    graph = re.search(r'Path\("rider_qc.toml"\).write_text\(\'\'\'(.*?)\'\'\'', guide, re.S)
+    path = tmp_path / "rider_qc.toml"
+    path.write_text(graph.group(1), encoding="utf-8")
+    assert main(["active", "--model", str(path), "--controller", "lqr", "--json"]) == 0
+    result = _strict_json(capsys.readouterr().out)
+    assert result["controller"] == "lqr"

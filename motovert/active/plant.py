@@ -297,7 +297,7 @@ def relative_model(model, params=None):
         Dw = maps["road_vel"][i] + Yqdd @ Minv @ Ev
         Du = maps["force"][i] + Yqdd @ Minv @ Ef
         rows[out] = (C, Dw, Du)
-    for corner in CORNERS.get(model.name, ()):
+    for corner in corners(model):  # a graph file's too: LQR weighs its tyre deflection
         if corner.wheel is None:
             continue
         j = model.coordinates.index(corner.wheel)
