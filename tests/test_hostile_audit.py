@@ -262,3 +262,19 @@ def test_the_user_guide_rider_quarter_car_takes_every_controller(tmp_path, capsy
     assert main(["active", "--model", str(path), "--controller", "lqr", "--json"]) == 0
     result = _strict_json(capsys.readouterr().out)
     assert result["controller"] == "lqr"
+
+
+def test_a_graph_file_without_sets_says_so(tmp_path, capsys):
+    path = tmp_path / "bare.toml"
+    path.write_text('name = "bare"\nground = "Q"\nnodes = ["S", "P"]\nedges = [\n'
+                    '  {name = "N", type = "motion_driver", tail = "Q", head = "P", '
+                    'input = "road"},\n'
+                    '  {name = "M", type = "mass", tail = "Q", head = "S", m = "m", '
+                    'coordinate = "z"},\n'
+                    '  {name = "K", type = "spring_damper", tail = "P", head = "S", k = "k", '
+                    'c = "c"},\n]\n')
+    # it printed "parameter sets of bare (default None):" over an empty list
+    assert main(["params", "--model", str(path)]) == 0
+    assert capsys.readouterr().out.strip() == (
+        "model bare has no built-in parameter sets: give the values in a TOML file "
+        "(--params FILE.toml)")

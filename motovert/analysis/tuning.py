@@ -199,8 +199,8 @@ def _check_vary(model, vary):
         vary = DEFAULT_VARY.get(model.name) or [k for k in DEFAULT_VARY["motorcycle"]
                                                  if k in model.schema]
         if not vary:
-            raise InputError(f"give the parameters of {model.name} to vary (vary=...); "
-                             f"keys: {', '.join(model.schema)}")
+            raise InputError(f"give the parameters of {model.name} to vary (vary=..., "
+                             f"--vary KEY,KEY); keys: {', '.join(model.schema)}")
     vary = name_list(vary, "varied parameter")
     if not vary:
         raise InputError(f"give at least one {model.name} parameter to vary; keys: "

@@ -29,6 +29,9 @@ def run(args):
         sets = {name: notes.splitlines()[0] for name, (_, notes) in model.sets.items()}
         text = "\n".join([f"parameter sets of {model.name} (default {model.default_set}):"]
                          + [f"  {n:<10} {first}" for n, first in sets.items()])
+        if not sets:  # a graph file without [sets.*]: not an empty list under a heading
+            text = (f"model {model.name} has no built-in parameter sets: give the values in "
+                    "a TOML file (--params FILE.toml)")
         emit(args, {"model": model.name, "default": model.default_set, "sets": list(sets)}, text)
         return
     pset = model.params(check_params(args.name))
