@@ -278,3 +278,17 @@ def test_a_graph_file_without_sets_says_so(tmp_path, capsys):
     assert capsys.readouterr().out.strip() == (
         "model bare has no built-in parameter sets: give the values in a TOML file "
         "(--params FILE.toml)")
+
+
+def test_report_refuses_an_extreme_set_before_its_first_progress_line(tmp_path, capsys):
+    from motovert.models import get_model
+
+    path = tmp_path / "absurd.toml"
+    path.write_text(get_model("quarter_car").params("sport").to_toml()
+                    .replace("k_s = 24000.0", "k_s = 1e300"))
+    # stderr was "[1/11] Parameters" and then the error: two lines
+    line = _one_line(capsys, ["report", "--model", "quarter_car", "--params", str(path),
+                              "--out", str(tmp_path / "out")])
+    assert line.startswith("motovert report: error: quarter_car parameter set 'absurd.toml' "
+                           "is too extreme for double precision")
+    assert not (tmp_path / "out").exists()

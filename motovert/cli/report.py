@@ -44,11 +44,15 @@ def _progress(i, n, heading):
 
 def run(args):
     from motovert.cli import emit, say
+    from motovert.models import get_model
     from motovert.report import write_report
     from motovert.report.writer import check_target
 
     check_target(args.out, args.force)  # before any model is built
     check_params(args.params)
+    # a set too extreme for double precision (or its hardware at its stiffest) is bad
+    # input, refused before the first progress line: the error is then the one stderr line
+    get_model(args.model).numeric(args.params)
     path = write_report(args.out, args.model, args.params, force=args.force,
                         speed=args.speed, progress=_progress,
                         comfort_output=args.comfort_output, exposure_s=args.exposure,
