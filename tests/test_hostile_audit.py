@@ -292,3 +292,39 @@ def test_report_refuses_an_extreme_set_before_its_first_progress_line(tmp_path, 
     assert line.startswith("motovert report: error: quarter_car parameter set 'absurd.toml' "
                            "is too extreme for double precision")
     assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------- warnings around a failed run
+
+
+def _warn_then(outcome):
+    def run(args):
+        import warnings
+
+        warnings.simplefilter("always", UserWarning)  # as outside pytest (no -W error)
+        warnings.warn("dopri5: step size becomes too small", UserWarning, stacklevel=1)
+        if outcome is not None:
+            raise outcome
+        print("done")
+
+    return run
+
+
+def test_a_failed_run_prints_its_error_alone(monkeypatch, capsys):
+    import motovert.cli.modes as modes
+    from motovert.errors import ConvergenceError
+
+    # "simulate --road file --file h_1e300.csv --nonlinear" printed scipy's warning and then
+    # the error: two stderr lines
+    monkeypatch.setattr(modes, "run", _warn_then(ConvergenceError("the step size fell")))
+    assert _one_line(capsys, ["modes"]) == "motovert modes: error: the step size fell"
+
+
+def test_a_run_that_succeeds_still_shows_its_warnings(monkeypatch, capsys):
+    import motovert.cli.modes as modes
+
+    monkeypatch.setattr(modes, "run", _warn_then(None))
+    assert main(["modes"]) == 0
+    out, err = capsys.readouterr()
+    assert out == "done\n"
+    assert err == "motovert modes: warning: dopri5: step size becomes too small\n"

@@ -171,13 +171,12 @@ def _run(argv, prog):
     except SystemExit as exc:  # --help, --version: printed, done
         return exc.code if isinstance(exc.code, int) else 0
     prog = f"motovert {args.command}"
-    seen = set()
+    pending = []  # said after a run that succeeds: a failed one's error is its one line
 
     def show(message, category, filename, lineno, file=None, line=None):
         text = _one_line(f"{prog}: warning: {message}")
-        if text not in seen:
-            seen.add(text)
-            say(text)
+        if text not in pending:
+            pending.append(text)
 
     try:
         with warnings.catch_warnings():
@@ -209,6 +208,8 @@ def _run(argv, prog):
             return EXIT_NUMERIC
         say(_one_line(f"{prog}: internal error: {name}: {exc} (please report)"))
         return EXIT_INTERNAL
+    for text in pending:
+        say(text)
     return 0
 
 
