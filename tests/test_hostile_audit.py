@@ -328,3 +328,11 @@ def test_a_run_that_succeeds_still_shows_its_warnings(monkeypatch, capsys):
     out, err = capsys.readouterr()
     assert out == "done\n"
     assert err == "motovert modes: warning: dopri5: step size becomes too small\n"
+
+
+def test_study_refuses_an_empty_scheduler_address(capsys):
+    # it ran the study here instead, silently
+    assert _one_line(capsys, ["study", "--samples", "4", "--vary", "k_sf=normal:2e4:1e3",
+                              "--scheduler", ""]) == (
+        "motovert study: error: --scheduler needs the Dask scheduler's address (e.g. "
+        "tcp://host:8786), got ''")

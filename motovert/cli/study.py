@@ -90,6 +90,12 @@ def run(args):
     cls = road_class(args.road_class).name
     check_output(args.out)
     check_params(args.params)
+    if args.scheduler is not None and not args.scheduler.strip():
+        from motovert.errors import InputError
+
+        # an empty address ran the study here, silently, instead of on the cluster
+        raise InputError("--scheduler needs the Dask scheduler's address (e.g. "
+                         "tcp://host:8786), got ''")
     n = args.samples
     seconds = 0.0 if args.workers or args.scheduler else n * sum(
         SECONDS_PER_SAMPLE[g] for g in groups)
