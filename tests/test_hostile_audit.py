@@ -336,3 +336,16 @@ def test_study_refuses_an_empty_scheduler_address(capsys):
                               "--scheduler", ""]) == (
         "motovert study: error: --scheduler needs the Dask scheduler's address (e.g. "
         "tcp://host:8786), got ''")
+
+
+@pytest.mark.parametrize("returned", ["x", None, [[1.0, 2.0]], [1.0, "a"], 3.0])
+def test_feedback_that_returns_no_numbers_is_named(returned):
+    from motovert.errors import InputError
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate_nonlinear
+
+    # ValueError: could not convert string to float: 'x' (TypeError for None or 3.0)
+    with pytest.raises(InputError) as info:
+        simulate_nonlinear("quarter_car", road=CosineBump(0.03, 0.5), speed=10.0,
+                           duration=0.05, feedback=lambda t, q, qd: returned)
+    assert str(info.value) == f"feedback must return 1 force(s) [N] as numbers, got {returned!r}"

@@ -472,7 +472,12 @@ def _with_feedback(open_loop, feedback, n_force):
                          f"force input, got {type(feedback).__name__}")
 
     def forces(t, ql, qdl):
-        extra = [float(v) for v in feedback(t, ql, qdl)]
+        given = feedback(t, ql, qdl)
+        try:
+            extra = [float(v) for v in given]
+        except (TypeError, ValueError):  # "x", None, [[1, 2]]: not a list of numbers
+            raise InputError(f"feedback must return {n_force} force(s) [N] as numbers, got "
+                             f"{given!r:.80}") from None
         if len(extra) != n_force or not all(math.isfinite(v) for v in extra):
             raise InputError(f"feedback must return {n_force} finite force(s) [N], got "
                              f"{extra!r:.80}")
