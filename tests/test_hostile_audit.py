@@ -349,3 +349,11 @@ def test_feedback_that_returns_no_numbers_is_named(returned):
         simulate_nonlinear("quarter_car", road=CosineBump(0.03, 0.5), speed=10.0,
                            duration=0.05, feedback=lambda t, q, qd: returned)
     assert str(info.value) == f"feedback must return 1 force(s) [N] as numbers, got {returned!r}"
+
+
+def test_an_empty_curve_file_name_is_named(tmp_path, capsys):
+    path = tmp_path / "empty_name.toml"
+    path.write_text(SPORT_BIKE + '[curves.damper_front]\nfile = ""\n')
+    # it said: cannot read curves.damper_front file '.': Is a directory
+    assert _one_line(capsys, ["modes", "--params", str(path)]) == (
+        "motovert modes: error: curves.damper_front.file must be a path string, got ''")

@@ -210,7 +210,7 @@ def _curve(kind, table, where, base):
         if len(table) > 1:
             raise ParameterError(f"[{where}] gives both file and {xname}/{fname}: give one")
         name = table["file"]
-        if not isinstance(name, str):
+        if not isinstance(name, str) or not name.strip():  # "" read the TOML's folder
             raise ParameterError(f"{where}.file must be a path string, got {name!r:.40}")
         x, f = read_curve_csv(Path(base) / name, kind, where)
         return Curve(kind, x, f, where)
