@@ -357,3 +357,12 @@ def test_an_empty_curve_file_name_is_named(tmp_path, capsys):
     # it said: cannot read curves.damper_front file '.': Is a directory
     assert _one_line(capsys, ["modes", "--params", str(path)]) == (
         "motovert modes: error: curves.damper_front.file must be a path string, got ''")
+
+
+@pytest.mark.parametrize(("option", "value"), [("--road-class", "D"), ("--speed", "30")])
+def test_study_refuses_ride_options_without_the_ride_metrics(capsys, option, value):
+    # the default metrics are the modes: the road and the speed were ignored, silently
+    assert _one_line(capsys, ["study", "--samples", "4", "--vary", "k_sf=normal:2e4:1e3",
+                              option, value]) == (
+        f"motovert study: error: {option} does not apply to --metrics modes; it is for the "
+        "ride metrics (--metrics ride or modes,ride)")

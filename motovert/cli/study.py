@@ -41,10 +41,10 @@ def register(sub):
                    help="metric groups, comma separated (default modes)")
     p.add_argument("--method", default="random", metavar="random|lhs|sobol",
                    help="Monte Carlo (default), Latin hypercube or Sobol' sampling")
-    p.add_argument("--road-class", default="C", metavar="A..H",
+    p.add_argument("--road-class", default=None, metavar="A..H",
                    help="ISO 8608 road class of the ride metrics (default C)")
     p.add_argument("--speed", type=number("forward speed V", "m/s", low=0, low_open=True),
-                   default=DEFAULT_SPEED_M_S, metavar="V",
+                   default=None, metavar="V",
                    help=f"forward speed of the ride metrics [m/s] (default "
                         f"{DEFAULT_SPEED_M_S:g})")
     p.add_argument("--seed", type=number("seed", "-", kind=int, low=0, high=2**128 - 1),
@@ -79,6 +79,7 @@ def run(args):
     import sys
 
     from motovert._validate import check_choice
+    from motovert.errors import InputError
     from motovert.road import road_class
     from motovert.study.distributions import parse_vary
     from motovert.study.sampling import METHODS
@@ -87,12 +88,14 @@ def run(args):
     vary = parse_vary(args.vary)
     groups = _groups(args.metrics)
     check_choice(args.method, "sampling method (--method)", METHODS)
-    cls = road_class(args.road_class).name
+    cls = road_class(args.road_class or "C").name
+    for flag, given in (("--road-class", args.road_class), ("--speed", args.speed)):
+        if given is not None and "ride" not in groups:  # refused, as README says, not ignored
+            raise InputError(f"{flag} does not apply to --metrics {','.join(groups)}; it is "
+                             "for the ride metrics (--metrics ride or modes,ride)")
     check_output(args.out)
     check_params(args.params)
     if args.scheduler is not None and not args.scheduler.strip():
-        from motovert.errors import InputError
-
         # an empty address ran the study here, silently, instead of on the cluster
         raise InputError("--scheduler needs the Dask scheduler's address (e.g. "
                          "tcp://host:8786), got ''")
@@ -112,7 +115,8 @@ def run(args):
         # by name (or path): a Dask worker loads the model itself
         result = run_study(args.model, args.params, vary=vary, samples=n, metrics=groups,
                            method=args.method, seed=args.seed, road_class=cls,
-                           speed=args.speed, chunk_size=args.chunk_size, client=client,
+                           speed=args.speed or DEFAULT_SPEED_M_S,
+                           chunk_size=args.chunk_size, client=client,
                            progress=not args.json and sys.stderr.isatty())
     payload = result.to_dict()
     text = result.table()
