@@ -366,3 +366,14 @@ def test_study_refuses_ride_options_without_the_ride_metrics(capsys, option, val
                               option, value]) == (
         f"motovert study: error: {option} does not apply to --metrics modes; it is for the "
         "ride metrics (--metrics ride or modes,ride)")
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--outputs", "acc_s", "acc_s"], "--outputs names 'acc_s' more than once"),
+    (["--inputs", "road_front", "road_front,road_rear"],
+     "--inputs names 'road_front' more than once"),
+])
+def test_bode_refuses_a_signal_given_twice(capsys, argv, message):
+    # each pair was printed (and put in the JSON) twice
+    assert _one_line(capsys, ["bode", "--points", "10"] + argv) == (
+        f"motovert bode: error: {message}")

@@ -28,11 +28,18 @@ FMIN_HZ, FMAX_HZ, POINTS = 0.1, 100.0, 1000
 BYTES_PER_VALUE, SECONDS_PER_VALUE = 250.0, 2e-6
 
 
-def _names(values):
-    """Names from ``--outputs a b`` or ``--outputs a,b`` (None if not given)."""
+def _names(values, flag):
+    """Names from ``--outputs a b`` or ``--outputs a,b`` (None if not given); a name given
+    twice is refused (its rows were printed twice)."""
     if values is None:
         return None
-    return [n.strip() for v in values for n in v.split(",") if n.strip()]
+    names = [n.strip() for v in values for n in v.split(",") if n.strip()]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        from motovert.errors import InputError
+
+        raise InputError(f"{flag} names {', '.join(map(repr, twice))} more than once")
+    return names
 
 
 def register(sub):
@@ -82,7 +89,7 @@ def run(args):
     n = args.points if args.points is not None else (
         POINTS if args.points_per_decade is None
         else max(2, int(np.ceil(args.points_per_decade * decades(lo, hi))) + 1))
-    inputs, outputs = _names(args.inputs), _names(args.outputs)
+    inputs, outputs = _names(args.inputs, "--inputs"), _names(args.outputs, "--outputs")
     advice = "use fewer --points or a narrower band"
     check_budget(args, f"a frequency response at {n} frequencies", nbytes=n * BYTES_PER_VALUE,
                  seconds=n * SECONDS_PER_VALUE, advice=advice)
