@@ -377,3 +377,31 @@ def test_bode_refuses_a_signal_given_twice(capsys, argv, message):
     # each pair was printed (and put in the JSON) twice
     assert _one_line(capsys, ["bode", "--points", "10"] + argv) == (
         f"motovert bode: error: {message}")
+
+
+# ------------------------------------------- study, tune, sensitivity on a set with hardware
+
+
+def test_study_does_not_vary_a_key_its_curve_gives(tmp_path, capsys):
+    path = _hardware_set(tmp_path)  # c_sf from [curves.damper_front], tangent 1000 N s/m
+    # the samples of c_sf replaced the curve, silently
+    assert _one_line(capsys, ["study", "--params", path, "--samples", "4", "--vary",
+                              "c_sf=normal:1400:100"]) == (
+        "motovert study: error: front suspension damping c_sf of 'damper.toml' is its "
+        "suspension hardware's tangent (1000 [N s/m], from its curves): varying it would "
+        "replace the curve; vary it in a set without that curve")
+
+
+@pytest.mark.parametrize("argv", [
+    ["study", "--samples", "4", "--seed", "1", "--vary", "k_sr=normal:24000:100"],
+    ["sensitivity"],
+])
+def test_analyses_without_linearise_name_the_tangent_they_use(tmp_path, capsys, argv):
+    # modes, bode and ride say which linearisation they used; these said nothing
+    path = _hardware_set(tmp_path)
+    assert main(argv + ["--params", path]) == 0
+    assert capsys.readouterr().out.startswith(
+        "linearisation: tangent at the static position (c_sf = 1000)\n")
+    assert main(argv + ["--params", path, "--json"]) == 0
+    info = _strict_json(capsys.readouterr().out)["linearisation"]
+    assert info == {"linearisation": "tangent", "coefficients": {"c_sf": 1000.0}}

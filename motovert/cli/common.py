@@ -22,7 +22,8 @@ __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
            "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name",
-           "add_linearise", "linearise", "with_linearisation", "emit_with_figure"]
+           "add_linearise", "linearise", "with_linearisation", "emit_with_figure",
+           "with_tangent_note"]
 
 #: The built-in models (:data:`motovert.models.MODELS`), from the light module that spells
 #: them once, so the parser needs no model import.
@@ -417,3 +418,14 @@ def with_linearisation(info):
     """``{"linearisation": info}`` for a set with hardware, ``{}`` for a linear one (the
     JSON of a plain set stays the analysis's own ``to_dict()``)."""
     return {"linearisation": info} if info.get("linearisation") else {}
+
+
+def with_tangent_note(model, params, payload, text):
+    """``(payload, text)`` with the tangent linearisation named, as modes, bode and ride
+    name it, for a subcommand without ``--linearise`` (study, tune, sensitivity): their
+    results on a set with hardware are those of its tangents, which they did not say."""
+    from motovert.suspension.equivalent import describe, linearised_params
+
+    _, info = linearised_params(model, params, "tangent")
+    line = describe(info)
+    return {**payload, **with_linearisation(info)}, (f"{line}\n{text}" if line else text)

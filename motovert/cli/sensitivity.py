@@ -9,6 +9,7 @@ from motovert.cli.common import (
     check_params,
     emit_with_figure,
     number,
+    with_tangent_note,
 )
 
 __all__ = ["register", "add_road_options"]
@@ -50,5 +51,6 @@ def run(args):
     from motovert.models import get_model
 
     result = sensitivity(get_model(args.model), args.params, road_class=cls, speed=args.speed)
-    payload, text = result.to_dict(), result.table()
+    payload, text = with_tangent_note(args.model, args.params, result.to_dict(),
+                                      result.table())
     emit_with_figure(args, payload, text, result.plot)

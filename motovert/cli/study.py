@@ -11,6 +11,7 @@ from motovert.cli.common import (
     check_params,
     emit_with_figure,
     number,
+    with_tangent_note,
 )
 
 __all__ = ["register", "SECONDS_PER_SAMPLE", "BYTES_PER_METRIC"]
@@ -118,8 +119,8 @@ def run(args):
                            speed=args.speed or DEFAULT_SPEED_M_S,
                            chunk_size=args.chunk_size, client=client,
                            progress=not args.json and sys.stderr.isatty())
-    payload = result.to_dict()
-    text = result.table()
+    payload, text = with_tangent_note(args.model, args.params, result.to_dict(),
+                                      result.table())
     emit_with_figure(args, payload, text, result.plot)
 
 

@@ -8,6 +8,7 @@ from motovert.cli.common import (
     check_params,
     emit_with_figure,
     number,
+    with_tangent_note,
 )
 from motovert.cli.sensitivity import add_road_options
 
@@ -60,5 +61,6 @@ def run(args):
     result = tune(get_model(args.model), args.params, road_class=cls, speed=args.speed,
                   vary=vary, bounds=bounds, stroke_front=args.stroke_front,
                   stroke_rear=args.stroke_rear)
-    payload, text = result.to_dict(), result.table()
+    payload, text = with_tangent_note(args.model, args.params, result.to_dict(),
+                                      result.table())
     emit_with_figure(args, payload, text, result.plot)

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 from motovert._validate import check_choice, check_count
-from motovert.errors import InputError
+from motovert.errors import InputError, ParameterError
 from motovert.study.distributions import check_vary
 from motovert.study.result import StudyResult
 from motovert.study.sampling import METHODS, check_seed, new_seed, uniform_chunk, uniform_design
@@ -130,6 +130,7 @@ def _check(model, given, params, vary, samples, metrics, method, seed, road_clas
     check_choice(method, "sampling method", METHODS)
     seed = new_seed() if seed is None else check_seed(seed)
     pset = model.params(params)
+    _check_hardware(model, pset, vary)
     if "ride" in metrics:
         road.road_class(road_class)
         from motovert._validate import check_positive
@@ -147,6 +148,19 @@ def _check(model, given, params, vary, samples, metrics, method, seed, road_clas
             "params_name": pset.name, "vary": vary, "keys": list(vary), "samples": n,
             "metrics": metrics, "method": method, "seed": seed, "road_class": road_class,
             "speed": float(speed), "outputs": outputs}
+
+
+def _check_hardware(model, pset, vary):
+    """Refuse to vary a key the set's hardware gives (a damper curve's c_sf): its samples
+    replaced the curve's tangent, silently, so the study was not of the hardware."""
+    replaced = pset.hardware.tangents() if pset.hardware else {}
+    for key in vary:
+        if key in replaced:
+            spec = model.schema[key]
+            raise ParameterError(
+                f"{spec.description} {key} of {pset.name!r} is its suspension hardware's "
+                f"tangent ({replaced[key]:.6g} [{spec.unit}], from its curves): varying it "
+                "would replace the curve; vary it in a set without that curve")
 
 
 def _builtin(name):
