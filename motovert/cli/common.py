@@ -22,7 +22,8 @@ __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_
            "add_comfort_options",
            "add_limits", "number", "check_output", "check_params", "refuse_inapplicable",
            "check_budget", "save_figure", "figure_types", "FREQ_RANGE_HZ", "model_name",
-           "add_linearise", "linearise", "with_linearisation", "emit_with_figure"]
+           "add_linearise", "linearise", "with_linearisation", "emit_with_figure",
+           "with_tangent_note"]
 
 #: The built-in models (:data:`motovert.models.MODELS`), from the light module that spells
 #: them once, so the parser needs no model import.
@@ -66,28 +67,41 @@ def number(label, unit, *, kind=float, low=None, high=None, low_open=False):
 
     def parse(text):
         text = str(text).strip()
+        # a whole number written as one is read exactly: through a float, a printed
+        # 128-bit study seed would come back rounded and redo a different run
+        exact = kind is int and text.lstrip("+-").isdigit() and len(text) < 4000
         try:
-            value = float(text)
+            value = int(text) if exact else float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{label} must be {what} [{unit}], got "
-                                             f"{text!r}") from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{label} must be finite [{unit}], got {text}")
-        if kind is int:
+                                             f"{text!r:.60}") from None
+        if not exact and not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{label} must be finite [{unit}], got {text:.60}")
+        if kind is int and not exact:
             if not value.is_integer():
                 raise argparse.ArgumentTypeError(f"{label} must be {what} [{unit}], got "
                                                  f"{text!r}")
             value = int(value)
+        shown = text if kind is int and not exact else repr(value)  # 1e300, not 300 digits
         if low is not None and (value <= low if low_open else value < low):
             raise argparse.ArgumentTypeError(
-                f"{label} must be {'>' if low_open else '>='} {low:g} [{unit}], got {value!r}")
+                f"{label} must be {'>' if low_open else '>='} {_bound(low, kind)} [{unit}], "
+                f"got {shown}")
         if high is not None and value > high:
-            raise argparse.ArgumentTypeError(f"{label} must be <= {high:g} [{unit}], got "
-                                             f"{value!r}")
+            raise argparse.ArgumentTypeError(f"{label} must be <= {_bound(high, kind)} "
+                                             f"[{unit}], got {shown}")
         return value
 
     parse.__name__ = label
     return parse
+
+
+def _bound(limit, kind):
+    """A range limit as the user types it: whole numbers in full (a seed's 4294967295, not
+    4.29497e+09), others short."""
+    if kind is int and float(limit).is_integer():
+        return str(int(limit))
+    return f"{limit:g}"
 
 
 def model_name(text):
@@ -404,3 +418,14 @@ def with_linearisation(info):
     """``{"linearisation": info}`` for a set with hardware, ``{}`` for a linear one (the
     JSON of a plain set stays the analysis's own ``to_dict()``)."""
     return {"linearisation": info} if info.get("linearisation") else {}
+
+
+def with_tangent_note(model, params, payload, text):
+    """``(payload, text)`` with the tangent linearisation named, as modes, bode and ride
+    name it, for a subcommand without ``--linearise`` (study, tune, sensitivity): their
+    results on a set with hardware are those of its tangents, which they did not say."""
+    from motovert.suspension.equivalent import describe, linearised_params
+
+    _, info = linearised_params(model, params, "tangent")
+    line = describe(info)
+    return {**payload, **with_linearisation(info)}, (f"{line}\n{text}" if line else text)
