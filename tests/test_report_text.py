@@ -69,3 +69,34 @@ def test_a_speed_the_bump_run_cannot_hold_is_refused_before_any_work(speed):
     with pytest.raises(InputError, match=r"forward speed V = .* m/s is out of the report's "
                                          r"range: the bump run would not fit \(duration T"):
         Context(model, model.params(), speed=speed).check_bump_grid()
+
+
+def test_a_section_whose_analysis_does_not_apply_says_so_and_the_report_stands(tmp_path,
+                                                                               capsys):
+    """An undamped quarter car (c_s = c_t = 0) has modes but no random-road RMS: the ride,
+    active and tuning sections say why they are empty (the message of the analysis
+    itself), the summary flags them, the other sections are computed, and the CLI writes
+    the report (exit 0) naming the sections it could not compute."""
+    from motovert.cli import main
+    from motovert.models import get_model
+    from motovert.report import build_report
+
+    pset = get_model("quarter_car").params("sport").replace(c_s=0.0)
+    html, data = build_report("quarter_car", pset)
+    assert {"ride", "active"} <= set(data["not_computed"])
+    assert data["not_computed"] == [a for a, d in data["sections"].items()
+                                    if "not_computed" in d]
+    reason = data["sections"]["ride"]["not_computed"]
+    assert "undamped mode" in reason and "no finite RMS" in reason
+    assert "modes" in data["sections"] and "not_computed" not in data["sections"]["modes"]
+    assert "Not computed for this set: quarter_car has an undamped mode" in html
+    flagged = {s["section"]: s["html"] for s in data["summary"]}
+    assert flagged["ride"].startswith("<span class='warn'>not computed for this set:")
+    assert "(\u03b6 0.00)" in flagged["modes"]  # round-off damping is 0.00, not -0.00
+    path = tmp_path / "undamped.toml"
+    path.write_text(pset.to_toml(), encoding="utf-8")
+    assert main(["report", "--model", "quarter_car", "--params", str(path),
+                 "--out", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "section(s) not computed for this set: ride, active" in out
+    assert (tmp_path / "out" / "report.html").is_file()

@@ -1,5 +1,7 @@
 """``motovert report``: write the HTML report of a model."""
 
+import json
+
 from motovert._defaults import DEFAULT_BUMP, DEFAULT_SPEED_M_S
 from motovert.cli.common import (
     add_comfort_options,
@@ -57,6 +59,11 @@ def run(args):
                         speed=args.speed, progress=_progress,
                         comfort_output=args.comfort_output, exposure_s=args.exposure,
                         linearise=args.linearise)
-    emit(args, {"report": str(path), "model": args.model}, f"wrote {path}")
+    skipped = json.loads((path.parent / "report.json").read_text(encoding="utf-8"))
+    skipped = skipped["not_computed"]
+    text = f"wrote {path}"
+    if skipped:
+        text += f" ({len(skipped)} section(s) not computed for this set: {', '.join(skipped)})"
+    emit(args, {"report": str(path), "model": args.model, "not_computed": skipped}, text)
     if not args.json:
         say(f"open it in a browser: file://{path.resolve()}")

@@ -55,16 +55,17 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     built = {}  # anchor -> (html, data, summary lines)
     with (matplotlib.rc_context(REPORT_RC),  # inherited by every child forked inside
           parallel_figures() as figures):  # figures drawn on the other cores meanwhile
+        sections = [(a, h, _guarded(a, h, build)) for a, h, build in SECTIONS]
         handle = figures.submit_sections(
-            [(a, build) for a, _, build in SECTIONS if a in WORKER_SECTIONS], ctx)
-        for i, (anchor, heading, build) in enumerate(SECTIONS):
+            [(a, build) for a, _, build in sections if a in WORKER_SECTIONS], ctx)
+        for i, (anchor, heading, build) in enumerate(sections):
             if progress:
                 progress(i + 1, len(SECTIONS), heading)
             if handle is None or anchor not in WORKER_SECTIONS:
                 built[anchor] = _build(build, ctx)
         if handle is not None:
             done = figures.collect_sections(handle) or {}
-            for anchor, _, build in SECTIONS:  # a worker that failed: computed here
+            for anchor, _, build in sections:  # a worker that failed: computed here
                 if anchor not in built:
                     built[anchor] = done[anchor] if anchor in done else _build(build, ctx)
         ctx.summary = [line for anchor, _, _ in SECTIONS for line in built[anchor][2]]
@@ -77,8 +78,29 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
         title = f"motovert report: {model.name} ({ctx.params.name})"
         whole = figures.resolve(page(title, rendered, meta, summary))
     items = [{"section": a, "label": label, "html": text} for a, label, text in ctx.summary]
+    skipped = [a for a, _, _ in SECTIONS if "not_computed" in data[a]]
     return whole, {"model": model.name, "params": ctx.params.name, "summary": items,
-                  "sections": data}
+                  "not_computed": skipped, "sections": data}
+
+
+def _guarded(anchor, heading, build):
+    """``build``, or for a set its analysis does not apply to (an undamped mode has no
+    random-road RMS, a controller that cannot be designed for this plant) a section that
+    says why: the rest of the report stands.  Only motovert's own errors are caught."""
+    from motovert.errors import MotovertError
+
+    def guarded(ctx):
+        start = len(ctx.summary)
+        try:
+            return build(ctx)
+        except MotovertError as error:
+            del ctx.summary[start:]  # no lines from a section that did not finish
+            reason = str(error)
+            ctx.summarise(anchor, heading, f"not computed for this set: {reason}", warn=True)
+            return (f"<p class='warn'>Not computed for this set: {escape(reason)}</p>",
+                    {"not_computed": reason})
+
+    return guarded
 
 
 def _build(build, ctx):

@@ -333,7 +333,8 @@ def modes(ctx):
                    "damping ratio and natural frequency",
                    alt="pole map of the passive vehicle")
     ctx.summarise("modes", "Modes", "; ".join(
-        f"{m.name} {m.natural_frequency_hz:.2f} Hz (\u03b6 {m.damping_ratio:.2f})"
+        # + 0.0 after rounding: a round-off ratio (-4e-17) reads 0.00, not -0.00
+        f"{m.name} {m.natural_frequency_hz:.2f} Hz (\u03b6 {round(m.damping_ratio, 2) + 0.0:.2f})"
         for m in result.modes))
     return html, result.to_dict()
 
