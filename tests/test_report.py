@@ -130,14 +130,15 @@ def test_a_file_in_place_of_the_folder_is_refused(tmp_path):
 
 
 def test_failed_build_leaves_nothing(tmp_path, monkeypatch):
-    """A section that fails leaves no half-written report behind."""
+    """A section that fails (not a motovert error, which the section would report as
+    not computed: an internal failure) leaves no half-written report behind."""
     import motovert.report as report
 
     def broken(ctx):
-        raise InputError("boom")
+        raise RuntimeError("boom")
 
     monkeypatch.setattr(report, "SECTIONS", [*SECTIONS[:1], ("x", "X", broken)])
-    with pytest.raises(InputError, match="boom"):
+    with pytest.raises(RuntimeError, match="boom"):
         write_report(tmp_path / "out", "quarter_car", progress=None)
     assert not (tmp_path / "out").exists()
     assert list(tmp_path.iterdir()) == []
