@@ -405,3 +405,32 @@ def test_analyses_without_linearise_name_the_tangent_they_use(tmp_path, capsys, 
     assert main(argv + ["--params", path, "--json"]) == 0
     info = _strict_json(capsys.readouterr().out)["linearisation"]
     assert info == {"linearisation": "tangent", "coefficients": {"c_sf": 1000.0}}
+
+
+# ------------------------------------------------ study --metrics: a list, each name once
+
+
+@pytest.mark.parametrize("metrics, message", [
+    ("modes,,ride", "--metrics: item 2 of 'modes,,ride' is empty; give a comma-separated "
+                    "list of modes, ride"),
+    ("modes,", "--metrics: item 2 of 'modes,' is empty"),
+    ("modes,modes", "--metrics names modes more than once: 'modes,modes'"),
+])
+def test_study_metrics_refuses_empty_and_repeated_items(capsys, metrics, message):
+    line = _one_line(capsys, ["study", "--samples", "4", "--vary", "k_sf=normal:20000:1000",
+                              "--metrics", metrics])
+    assert line.startswith(f"motovert study: error: {message}")
+
+
+def test_simulation_csv_goes_through_the_shared_atomic_writer(tmp_path):
+    from motovert.errors import InputError
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    res = simulate("quarter_car", "sport", road=CosineBump(0.01, 0.5), speed=10.0,
+                   duration=0.2)
+    with pytest.raises(InputError, match="cannot write simulation CSV .*: it is a directory"):
+        res.to_csv(tmp_path)  # a folder is never written over
+    path = res.to_csv(tmp_path / "run.csv")
+    assert path.read_text(encoding="utf-8").splitlines()[0].startswith("t [s],")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]  # no temporary left

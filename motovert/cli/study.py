@@ -68,12 +68,19 @@ def register(sub):
 
 def _groups(text):
     from motovert._validate import check_choice
+    from motovert.errors import InputError
     from motovert.study.run import METRIC_GROUPS
 
-    groups = [g.strip() for g in text.split(",") if g.strip()]
-    for g in groups or [""]:
+    groups = [g.strip() for g in text.split(",")]
+    for i, g in enumerate(groups):
+        if not g and len(groups) > 1:  # "modes,,ride" or "modes,": a typo, not a wish
+            raise InputError(f"--metrics: item {i + 1} of {text!r} is empty; give a comma-"
+                             f"separated list of {', '.join(METRIC_GROUPS)}")
         check_choice(g, "metric group (--metrics)", METRIC_GROUPS)
-    return list(dict.fromkeys(groups))
+    twice = sorted({g for g in groups if groups.count(g) > 1})
+    if twice:
+        raise InputError(f"--metrics names {', '.join(twice)} more than once: {text!r}")
+    return groups
 
 
 def run(args):

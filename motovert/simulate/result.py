@@ -1,9 +1,8 @@
 """The result of a time simulation: every named output against time, with summaries."""
 
+import io
 import math
-import os
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -307,21 +306,18 @@ class SimulationResult:
     def to_csv(self, path):
         """Write ``t`` and every output (one column each, unit in the header) to a CSV file.
 
-        The file is written to a temporary file beside it and then moved into place, so
-        it is never left half-written.  Returns the path.
+        Written as every motovert file is (:func:`motovert._files.write_text_file`):
+        through a temporary file beside it, moved into place, so it is never left
+        half-written, and never over a folder.  Returns the path.
         """
-        path = Path(path)
+        from motovert._files import write_text_file
+
         names = list(self.outputs)
         header = ",".join(["t [s]"] + [f"{k} [{self.units[k]}]" for k in names])
         data = np.column_stack([self.t] + [self.outputs[k] for k in names])
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
-            np.savetxt(tmp, data, delimiter=",", header=header, comments="", fmt="%.10g")
-            os.replace(tmp, path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
-        return path
+        text = io.StringIO()
+        np.savetxt(text, data, delimiter=",", header=header, comments="", fmt="%.10g")
+        return write_text_file(path, text.getvalue(), what="simulation CSV")
 
     def plot(self, fig=None):
         """The paper's figures: suspension forces, pitch [deg], displacements [mm].
