@@ -434,3 +434,10 @@ def test_simulation_csv_goes_through_the_shared_atomic_writer(tmp_path):
     path = res.to_csv(tmp_path / "run.csv")
     assert path.read_text(encoding="utf-8").splitlines()[0].startswith("t [s],")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]  # no temporary left
+
+
+def test_tune_names_the_bound_that_cannot_be_analysed(capsys):
+    line = _one_line(capsys, ["tune", "--vary", "k_sf", "--bounds", "k_sf=1e4:1e300"])
+    assert line.startswith("motovert tune: error: the tuning box's upper corner "
+                           "(k_sf = 1e+300) cannot be analysed: motorcycle parameter set")
+    assert "too extreme for double precision" in line

@@ -41,7 +41,7 @@ import numpy as np
 from motovert._defaults import DEFAULT_SPEED_M_S
 from motovert._validate import check_count, check_positive, check_real, name_list
 from motovert.analysis.ride_gradient import PADE_ORDER_MIN, RideGradient
-from motovert.errors import InputError
+from motovert.errors import InputError, ParameterError
 from motovert.lti import pade_order_for
 from motovert.ride import LIFT_OFF_LOAD_RATIO
 
@@ -433,9 +433,14 @@ def tune(model, params=None, *, road_class="C", speed=DEFAULT_SPEED_M_S, vary=No
                          f"is one constrained optimisation), got {n_points}")
     strokes = _strokes(model, gradient, stroke_front, stroke_rear)
     gradient.check(values)
-    for corner in ({k: lo for k, (lo, _) in box_p.items()},
-                   {k: hi for k, (_, hi) in box_p.items()}):
-        gradient.check({**values, **corner})
+    for end, corner in (("lower", {k: lo for k, (lo, _) in box_p.items()}),
+                        ("upper", {k: hi for k, (_, hi) in box_p.items()})):
+        try:
+            gradient.check({**values, **corner})
+        except ParameterError as error:  # say it is the box, not the user's set
+            box = ", ".join(f"{k} = {v:g}" for k, v in corner.items())
+            raise InputError(f"the tuning box's {end} corner ({box}) cannot be analysed: "
+                             f"{error}; narrow the bounds (--bounds KEY=LO:HI)") from None
     gradient = RideGradient(model, road_class, speed,
                             pade_order=_pade_order(model, gradient, values, box_p))
     problem = _Problem(gradient, values, vary, strokes)
