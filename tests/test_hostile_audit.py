@@ -107,20 +107,11 @@ def test_draws_beyond_the_float_range_are_failed_samples(capsys, spec):
 # --------------------------------------------- suspension hardware too stiff for doubles
 
 
-SPORT_BIKE = """model = "motorcycle"
-m_s = 230.0
-I_y = 55.0
-m_uf = 16.0
-m_ur = 22.0
-a = 0.68
-b = 0.72
-k_sf = 20000.0
-k_sr = 24000.0
-c_sf = 1400.0
-c_sr = 1800.0
-k_tf = 160000.0
-k_tr = 190000.0
-"""
+def _sport_bike():
+    """The motorcycle's sport set as a parameter file's text (tables may be appended)."""
+    from motovert.models import get_model
+
+    return get_model("motorcycle").params("sport").to_toml()
 
 
 @pytest.mark.parametrize(("table", "culprit", "rule"), [
@@ -143,7 +134,7 @@ k_tr = 190000.0
 def test_hardware_too_stiff_for_double_precision_is_bad_input(tmp_path, capsys, table,
                                                               culprit, rule, command):
     path = tmp_path / "stiff.toml"
-    path.write_text(SPORT_BIKE + table)
+    path.write_text(_sport_bike() + table)
     line = _one_line(capsys, command + ["--params", str(path)])
     assert ("motorcycle parameter set 'stiff.toml' at the stiffest state of its suspension "
             f"hardware ({culprit}: the steepest curve segments, bump stops in contact) is too "
@@ -156,7 +147,7 @@ def test_the_stiffest_state_adds_the_stop_to_the_steepest_spring_segment():
     from motovert.models.parameters import ParameterSet
 
     bike = get_model("motorcycle")
-    pset = ParameterSet.from_toml(bike.schema, SPORT_BIKE + (
+    pset = ParameterSet.from_toml(bike.schema, _sport_bike() + (
         "[curves.spring_front]\ndeflection = [-0.03, 0.0, 0.04, 0.07]\n"
         "force = [-720, 0.0, 1000, 2500]\n"  # slopes 24000, 25000, 50000 N/m
         "[bump_stops.front]\nclearance = 0.05\nk = 4e5\nextension_clearance = 0.02\n"
@@ -188,7 +179,7 @@ def test_a_diverged_integrator_state_is_a_convergence_error():
 
 def _hardware_set(tmp_path):
     path = tmp_path / "damper.toml"
-    path.write_text(SPORT_BIKE + "[curves.damper_front]\nvelocity = [-1, 0, 1]\n"
+    path.write_text(_sport_bike() + "[curves.damper_front]\nvelocity = [-1, 0, 1]\n"
                                  "force = [-500, 0, 1500]\n")
     return str(path)
 
@@ -353,7 +344,7 @@ def test_feedback_that_returns_no_numbers_is_named(returned):
 
 def test_an_empty_curve_file_name_is_named(tmp_path, capsys):
     path = tmp_path / "empty_name.toml"
-    path.write_text(SPORT_BIKE + '[curves.damper_front]\nfile = ""\n')
+    path.write_text(_sport_bike() + '[curves.damper_front]\nfile = ""\n')
     # it said: cannot read curves.damper_front file '.': Is a directory
     assert _one_line(capsys, ["modes", "--params", str(path)]) == (
         "motovert modes: error: curves.damper_front.file must be a path string, got ''")
