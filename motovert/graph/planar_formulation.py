@@ -237,7 +237,7 @@ class PlanarStructure(ParameterSymbols):
         p = list(inverse(*qs, *geo)) if n else []
         flat = derivs(*p, *([0.0] * nr), *geo)
         width = 1 + n + n * n + nr + n * nr
-        phi_at = 4 * 0 + nm * width
+        phi_at = nm * width  # the measures come first, then the joints' phi
         T = np.empty(shape + (n, n))
         phi_hess = []
         for k in range(n):
