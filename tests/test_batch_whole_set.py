@@ -114,3 +114,19 @@ def test_numeric_names_the_first_set_that_makes_no_bike(inplane):
     with pytest.raises(ParameterError, match=r"x_G must lie between the axles.*got 5 "
                                              r"\(set \(2,\) of the parameter arrays\)"):
         model.numeric(p, x_G=np.array([0.7, 0.6, 5.0, -1.0]))
+
+
+@pytest.mark.parametrize("read", [lambda v: dict(v)["a"] < 0,
+                                  lambda v: v == {"a": -1.0, "b": 0.0}])
+def test_failures_see_a_check_that_reads_the_whole_set(read):
+    """A check may read its values whole (a copy, a comparison): those reads count too,
+    so the sets are still told apart by them."""
+    def whole(v):
+        if read(v):
+            raise ParameterError("this set makes no vehicle")
+
+    schema = Schema("toy", {k: Spec(k, "m", "real") for k in "ab"}, check=whole)
+    varied = {"a": np.array([1.0, -1.0, 2.0, -1.0])}
+    got = _from_groups(schema.failures({"b": 0.0}, varied), 4)
+    assert got == _one_by_one(whole, {"b": 0.0}, varied)
+    assert [g is not None for g in got] == [False, True, False, True]

@@ -140,41 +140,30 @@ class Schema(Mapping):
         return error, frozenset(j for j, k in enumerate(keys) if one.was_read(k))
 
 
-class _ReadRecorder(dict):
-    """A set of values that records which keys a check reads (all of them, if it iterates)."""
+class _ReadRecorder(Mapping):
+    """A set of values that records which keys a check reads.
+
+    A read-only mapping, not a dict: every way of reading it (``v[k]``, ``get``, ``in``,
+    ``dict(v)``, ``{**v}``, ``v == w``, iteration) goes through ``__getitem__`` or
+    ``__iter__``, so no read escapes the record (a dict subclass is compared, and read by
+    ``json`` or ``copy``, in C, past any method it overrides).
+    """
 
     def __init__(self, values):
-        super().__init__(values)
+        self._values = dict(values)
         self._read = set()
         self._all = False
 
     def __getitem__(self, key):
         self._read.add(key)
-        return super().__getitem__(key)
-
-    def get(self, key, default=None):
-        self._read.add(key)
-        return super().get(key, default)
-
-    def __contains__(self, key):
-        self._read.add(key)
-        return super().__contains__(key)
+        return self._values[key]
 
     def __iter__(self):
-        self._all = True
-        return super().__iter__()
+        self._all = True  # whoever walks the keys may read any of them
+        return iter(self._values)
 
-    def keys(self):
-        self._all = True
-        return super().keys()
-
-    def values(self):
-        self._all = True
-        return super().values()
-
-    def items(self):
-        self._all = True
-        return super().items()
+    def __len__(self):
+        return len(self._values)
 
     def was_read(self, key):
         return self._all or key in self._read
