@@ -18,7 +18,6 @@ A single road at speed V feeds the rear input through the wheelbase delay
 ``tau = (a + b) / V``, realised as a Pade approximation of a stated order.
 """
 
-import control
 import numpy as np
 import sympy as sp
 
@@ -157,11 +156,14 @@ def state_space(model, params=None, *, inputs=None, outputs=None, road="displace
 
 
 def _named(real, name):
+    import control  # here: the arrays of realisation() and pade_delay() need none of it
+
     return control.ss(real["A"], real["B"], real["C"], real["D"], states=real["states"],
                       inputs=real["inputs"], outputs=real["outputs"], name=name)
 
 
-#: Highest Pade order offered: beyond ~40 python-control's coefficients overflow.
+#: Highest Pade order offered: beyond ~40 the coefficients span more than double
+#: precision resolves (d_n / d_0 ~ n!^2 / (2n)! tau^n).
 MAX_PADE_ORDER = 40
 
 
@@ -198,14 +200,66 @@ def pade_order_for(tau, omega_max, minimum=6):
 
 
 def pade_delay(tau, order):
-    """Pade approximation of ``exp(-s tau)`` as ``(A, B, C, D)`` arrays (SISO)."""
+    """Pade approximation of ``exp(-s tau)`` as ``(A, B, C, D)`` arrays (SISO).
+
+    The [order/order] approximant ``D(-s) / D(s)`` (python-control's ``pade`` gives the
+    same coefficients), realised in numpy in balanced controllable canonical form.
+
+    Parameters
+    ----------
+    tau : float
+        Delay [s], > 0.
+    order : int
+        1 ... :data:`MAX_PADE_ORDER`.
+    """
     check_positive(order, "pade_order", "-", error=InputError)
     if int(order) != order or order > MAX_PADE_ORDER:
         raise InputError(f"pade_order must be a whole number from 1 to {MAX_PADE_ORDER}, "
                          f"got {order}")
-    num, den = control.pade(tau, int(order))
-    ss = control.tf2ss(control.tf(num, den))
-    return ss.A, ss.B, ss.C, ss.D
+    tau = check_positive(tau, "tau", "s", label="delay", error=InputError)
+    den = _pade_denominator(tau, int(order))
+    num = den * (-1.0) ** np.arange(den.size)  # N(s) = D(-s): an all-pass approximant
+    return _balanced_companion(num[::-1] / den[-1], den[::-1] / den[-1])
+
+
+def _pade_denominator(tau, n):
+    """Coefficients d_0 ... d_n (ascending powers of s) of the [n/n] Pade denominator of
+    ``exp(-s tau)``: ``d_k = (2n - k)! n! / ((2n)! k! (n - k)!) tau^k``, by their ratios
+    (no factorial is formed, so no overflow before the order limit)."""
+    d = np.ones(n + 1)
+    for k in range(1, n + 1):
+        d[k] = d[k - 1] * tau * (n - k + 1) / ((2 * n - k + 1) * k)
+    return d
+
+
+def _balanced_companion(num, den):
+    """``(A, B, C, D)`` of the biproper ``num / den`` (descending powers, den monic) in
+    controllable canonical form, balanced by a diagonal similarity.
+
+    The companion form's entries span many decades at a high order.  LAPACK's balancing
+    (gebal) of the whole ``[[A, B], [C, D]]`` evens out A together with its input and
+    output maps: the similarity ``diag(T, t)`` it finds, divided by the input/output's own
+    ``t``, is a state scaling ``T / t`` of the same transfer function.  (Balancing A alone
+    would push the spread into B and C, where a Lyapunov solve of a system driven
+    through them would meet it.)
+    """
+    import scipy.linalg as sla
+
+    n = den.size - 1
+    whole = np.zeros((n + 1, n + 1))
+    whole[0, :n] = -den[1:]
+    whole[1:n, :n - 1] = np.eye(n - 1)
+    whole[0, n] = 1.0
+    whole[n, :n] = num[1:] - num[0] * den[1:]
+    whole[n, n] = num[0]
+    # LAPACK's gebal itself: scipy's matrix_balance(permute=False) casts an unset
+    # permutation array (a RuntimeWarning, scipy 1.17)
+    _, _, _, scale, info = sla.lapack.dgebal(whole, permute=0, scale=1)
+    if info != 0:  # only an illegal argument, which would be a bug here
+        raise RuntimeError(f"LAPACK dgebal failed (info {info})")
+    T = scale[:n] / scale[n]
+    A = whole[:n, :n] * T[None, :] / T[:, None]
+    return A, whole[:n, [n]] / T[:, None], whole[[n], :n] * T[None, :], whole[[n], [n]][None]
 
 
 def append_rear_delay(A, B, C, D, tau, order):
@@ -262,6 +316,8 @@ def single_road_state_space(model, params=None, *, speed, pade_order=None, outpu
     if not forces:
         B_all, D_all, inputs = B_all[:, :1], D_all[:, :1], [road_name]
     states = real["states"] + [f"pade_{i}" for i in range(npd)]
+    import control
+
     return control.ss(A_all, B_all, C_all, D_all, states=states, inputs=inputs,
                       outputs=real["outputs"], name=f"{model.name}_V{V:g}")
 
@@ -273,6 +329,8 @@ def transfer_function(model, params=None, *, output, input, road="displacement",
     ``tol`` times the largest of their polynomial are set to zero and cancelling
     pole-zero pairs removed (``minreal``), so no round-off junk remains.
     """
+    import control
+
     sys = state_space(model, params, inputs=[input], outputs=[output], road=road)
     tf = control.ss2tf(sys)
     num, den = (np.atleast_1d(np.squeeze(x)) for x in (tf.num[0][0], tf.den[0][0]))

@@ -236,3 +236,24 @@ def test_docstring_examples_run():
     results = [doctest.testmod(m, optionflags=doctest.NORMALIZE_WHITESPACE)
                for m in (analysis_weighting, analysis_comfort)]
     assert sum(r.attempted for r in results) > 5 and all(r.failed == 0 for r in results)
+
+
+@pytest.mark.parametrize("name", ["Wk", "Wd", "Wb", "We"])
+def test_weighting_realisation_is_the_annex_a_filter(name):
+    """The numpy state space of each weighting has Annex A's transfer function.
+
+    Reference: the Annex A formulas in python-control's transfer function (its own
+    polynomial evaluation), 0.01 Hz to 1 kHz.  1e-11 relative: the expanded polynomials
+    span ~1e40 in their coefficients, the sections only ~1e6, so round-off of the
+    reference dominates (measured 1.6e-13 at most).  Wk and We are strictly proper (the
+    Lyapunov ride needs D = 0); Wb too.
+    """
+    from motovert.analysis.weighting import weighting_filter, weighting_realisation
+
+    A, B, C, D = weighting_realisation(name)
+    n = A.shape[0]
+    f = np.logspace(-2, 3, 120)
+    s = 2j * np.pi * f
+    got = np.array([(C @ np.linalg.solve(x * np.eye(n) - A, B) + D)[0, 0] for x in s])
+    np.testing.assert_allclose(got, weighting_filter(name)(s), rtol=1e-11, atol=0)
+    assert D[0, 0] == 0.0

@@ -526,3 +526,29 @@ def test_automatic_pade_single_road_is_accurate_at_low_speed(bike):
     exact = hw[:, 0, :] + hw[:, 1, :] * np.exp(-1j * w * tau)
     got = sys.frequency_response(w).complex[:, 0, :]
     assert np.all(np.abs(got - exact) <= 2e-3 * np.abs(hw[:, 1, :]) + 1e-12)
+
+
+@pytest.mark.parametrize("order", [1, 2, 6, 13, 20, 30, 40])
+@pytest.mark.parametrize("tau", [1.0, 0.075, 0.35])
+def test_pade_delay_realises_the_pade_approximant(order, tau):
+    """pade_delay(tau, N) realises the [N/N] Pade approximant of exp(-s tau).
+
+    Reference: python-control's ``pade`` coefficients, whose ratio is evaluated here as
+    polynomials (Horner), whose own round-off grows with the order (its coefficients span
+    ~1e48 at order 40): measured 1.7e-13 at order 20 and 4e-10 at order 40, so 1e-12 up
+    to order 20 and 1e-9 beyond.  Also: an all-pass (|H| = 1 on the j-axis, 1e-9), and
+    ``|H - exp(-j w tau)| < 1.1e-3`` while ``w tau <= N`` (the rule of pade_order_for;
+    checked from order 6, where that rule starts).
+    """
+    from motovert.lti import pade_delay
+
+    A, B, C, D = pade_delay(tau, order)
+    assert A.shape == (order, order) and B.shape == (order, 1) and C.shape == (1, order)
+    num, den = control.pade(tau, order)
+    w = np.logspace(-2, np.log10(order / tau), 80)
+    got = np.array([(C @ np.linalg.solve(1j * x * np.eye(order) - A, B) + D)[0, 0] for x in w])
+    reference = np.polyval(num, 1j * w) / np.polyval(den, 1j * w)
+    np.testing.assert_allclose(got, reference, rtol=0, atol=1e-12 if order <= 20 else 1e-9)
+    np.testing.assert_allclose(np.abs(got), 1.0, rtol=0, atol=1e-9)
+    if order >= 6:
+        assert np.abs(got - np.exp(-1j * w * tau)).max() < 1.1e-3

@@ -421,3 +421,17 @@ def test_road_imports_neither_control_nor_matplotlib(module):
               if isinstance(node, ast.ImportFrom) and node.module}
     assert not names & {"control", "matplotlib"}
     assert set(module.__all__) <= set(dir(module))
+
+
+def test_exprel_against_50_digit_reference():
+    # the band integral's (e^x - 1) / x, near 0 (where e^x - 1 cancels) and far from it,
+    # against mpmath at 50 digits; 4 ulp: one expm1 and one division, each rounded
+    import mpmath
+
+    from motovert.excitation.iso8608 import _exprel
+
+    mpmath.mp.dps = 50
+    x = np.r_[0.0, 1e-300, -1e-20, 1e-12, -1e-8, 1e-3, 0.5, -3.0, 20.0, 700.0, -700.0,
+              np.logspace(-17, 2, 60), -np.logspace(-17, 2, 60)]
+    exact = [1.0 if v == 0 else float(mpmath.expm1(mpmath.mpf(v)) / mpmath.mpf(v)) for v in x]
+    np.testing.assert_allclose(_exprel(x), exact, rtol=4 * np.finfo(float).eps, atol=0)

@@ -31,7 +31,6 @@ ride to ~1e-4 instead of ~5e-7 at 20 m/s.
 from dataclasses import dataclass
 from functools import lru_cache
 
-import control
 import numpy as np
 import scipy.linalg as sla
 
@@ -39,7 +38,7 @@ from motovert import road as iso8608
 from motovert._validate import check_positive
 from motovert.analysis import dual
 from motovert.analysis.derivatives import check_equilibrium_reference, model_derivatives
-from motovert.comfort import comfort_point_of, weighting_filter
+from motovert.comfort import comfort_point_of, weighting_realisation
 from motovert.errors import InputError, UnstableSystemError
 from motovert.lti import pade_delay, pade_order_for
 
@@ -90,22 +89,15 @@ class RideMetrics:
 
 @lru_cache(maxsize=4)
 def _wk():
-    ss = control.ss(weighting_filter("Wk"))
-    Aw, Bw, Cw, Dw = (np.asarray(x, float) for x in (ss.A, ss.B, ss.C, ss.D))
+    Aw, Bw, Cw, Dw = weighting_realisation("Wk")
     assert not Dw.any(), "the Wk filter is strictly proper"
     return Aw, Bw, Cw
 
 
 @lru_cache(maxsize=64)
 def _unit_pade(order):
-    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau.
-
-    The companion form's entries span many decades at a high order; a diagonal
-    similarity (LAPACK's balancing) evens them out, the transfer function unchanged.
-    """
-    A1, B1, C1, D1 = (np.asarray(x, float) for x in pade_delay(1.0, order))
-    A1, (scale, _) = sla.matrix_balance(A1, permute=False, separate=True)
-    return A1, B1 / scale[:, None], C1 * scale[None, :], D1
+    """The Pade delay of tau = 1 s; ``(A1 / tau, B1 / tau, C1, D1)`` realises any tau."""
+    return pade_delay(1.0, order)
 
 
 def _lyapunov_solver(A):

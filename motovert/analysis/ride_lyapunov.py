@@ -4,7 +4,6 @@ See :mod:`motovert.analysis.ride` for the method (white road velocity for w = 2,
 delay as a Pade approximant, the relative outputs through the velocity-driven system).
 """
 
-import control
 import numpy as np
 import scipy.linalg as sla
 
@@ -16,7 +15,7 @@ from motovert.analysis.ride_setup import (
     lift_off_verdicts,
     tyre_metrics,
 )
-from motovert.analysis.weighting import weighting_filter
+from motovert.analysis.weighting import weighting_realisation
 from motovert.errors import InputError
 from motovert.excitation import iso8608
 from motovert.lti import append_rear_delay, pade_order_for, realisation
@@ -83,8 +82,7 @@ def lyapunov_response(setup, common, pade_order, exposure_s):
         weighted.append((setup.pitch_output, "We"))
     Cy = Cv[keep]
     for output, name in weighted:  # append each weighting filter, driven by its output
-        wf = control.ss(weighting_filter(name))
-        Aw, Bw, Cw = (np.asarray(x, float) for x in (wf.A, wf.B, wf.C))
+        Aw, Bw, Cw, _ = weighting_realisation(name)  # strictly proper: D = 0
         ca = np.hstack([Cv[[names.index(output)]], np.zeros((1, A.shape[0] - Cv.shape[1]))])
         nx, nw = A.shape[0], Aw.shape[0]
         A = np.block([[A, np.zeros((nx, nw))], [Bw @ ca, Aw]])

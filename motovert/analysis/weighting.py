@@ -28,6 +28,7 @@ __all__ = [
     "WeightingParameters",
     "ISO2631_WEIGHTINGS",
     "weighting_filter",
+    "weighting_realisation",
     "weighting_magnitude",
     "weighted_rms_psd",
     "weighted_time_history",
@@ -38,9 +39,7 @@ import math
 from dataclasses import dataclass
 from types import MappingProxyType
 
-import control
 import numpy as np
-from scipy import signal
 
 from motovert._validate import check_frequencies, check_nonnegative, check_uniform_time
 from motovert.errors import InputError
@@ -168,7 +167,55 @@ def weighting_filter(name):
     num, den = np.array([par.k]), np.array([1.0])
     for n, d in _sections(par):
         num, den = np.polymul(num, n), np.polymul(den, d)
+    import control  # here: the realisation and the magnitudes need none of it
+
     return control.tf(num, den, inputs="acc", outputs=f"acc_{name.lower()}", name=name)
+
+
+def weighting_realisation(name):
+    """The ISO 2631-1 weighting W = K Hh Hl Ht Hs as state-space arrays, in numpy.
+
+    The factors in series, each second-order section ``s^2 + a1 s + w0^2`` in
+    controllable canonical form with its second state scaled by ``w0``: no high-order
+    polynomial is formed, so the entries stay about the size of the sections' own
+    ``w_i`` (the expanded polynomial's coefficients span far more).
+
+    Parameters
+    ----------
+    name : {"Wk", "Wd", "Wb", "We"}
+
+    Returns
+    -------
+    (A, B, C, D) : tuple of ndarray
+        ``x' = A x + B a``, ``a_w = C x + D a`` with ``a`` the acceleration [m/s^2]
+        (shapes (n, n), (n, 1), (1, n), (1, 1)); its transfer function is
+        :func:`weighting_filter`'s.
+
+    Examples
+    --------
+    >>> A, B, C, D = weighting_realisation("Wk")
+    >>> s = 2j * np.pi * 4.0
+    >>> H = (C @ np.linalg.solve(s * np.eye(len(A)) - A, B) + D)[0, 0]
+    >>> round(float(abs(H)), 3)
+    0.967
+    """
+    par = _parameters(name)
+    A, B = np.zeros((0, 0)), np.zeros((0, 1))
+    C, D = np.zeros((1, 0)), np.array([[par.k]])
+    for num, den in _sections(par):  # u -> section -> next section's input
+        a1, a2 = den[1], den[2]
+        b = np.concatenate([np.zeros(3 - len(num)), num])  # b0 s^2 + b1 s + b2
+        w0 = math.sqrt(a2)  # second state scaled by w0: entries ~ w0, not w0^2
+        As = np.array([[-a1, -w0], [w0, 0.0]])
+        Bs = np.array([[1.0], [0.0]])
+        Cs = np.array([[b[1] - b[0] * a1, (b[2] - b[0] * a2) / w0]])
+        Ds = np.array([[b[0]]])
+        n = A.shape[0]
+        A = np.block([[A, np.zeros((n, 2))], [Bs @ C, As]])
+        B = np.vstack([B, Bs @ D])
+        C = np.hstack([Ds @ C, Cs])
+        D = Ds @ D
+    return A, B, C, D
 
 
 def weighting_magnitude(name, freq_hz):
@@ -295,6 +342,8 @@ def weighted_time_history(t, acc, weighting="Wk"):
     zeros = [np.roots(n) for n, _ in _sections(par)]
     poles = [np.roots(d) for _, d in _sections(par)]
     gain = par.k * math.prod(n[0] for n, _ in _sections(par))
+    from scipy import signal  # here: importing scipy.signal takes about 2 s
+
     z, p, k = signal.bilinear_zpk(np.concatenate(zeros), np.concatenate(poles), gain, 1.0 / dt)
     return signal.sosfilt(signal.zpk2sos(z, p, k), a)
 

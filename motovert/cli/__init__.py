@@ -264,10 +264,12 @@ def console():
     except KeyboardInterrupt:  # between the import and main's own handler
         say("motovert: interrupted")
         status = EXIT_INTERRUPTED
-    if status == EXIT_INTERRUPTED:
+    if status == EXIT_INTERRUPTED or _nothing_left_running():
         # Ctrl-C means stop now: the interpreter's finalisation (a half-imported module's
         # clean-up, a library's exit hook) can meet the interrupt again and end the process
-        # by the signal instead of with 130.  Nothing is left to write (outputs are atomic).
+        # by the signal instead of with 130.  After a finished command the finalisation
+        # only frees memory: about 0.6 s after a report (sympy's and matplotlib's objects
+        # freed one by one) for nothing.  Nothing is left to write (outputs are atomic).
         for stream in (sys.stdout, sys.stderr):
             try:
                 stream.flush()
@@ -275,3 +277,14 @@ def console():
                 pass
         os._exit(status)
     sys.exit(status)
+
+
+def _nothing_left_running():
+    """True if no other thread and no multiprocessing child runs: an exit hook that would
+    stop or join one (a Dask cluster's, multiprocessing's) then has nothing to do."""
+    import threading
+
+    if threading.active_count() > 1:
+        return False
+    multiprocessing = sys.modules.get("multiprocessing")
+    return multiprocessing is None or not multiprocessing.active_children()

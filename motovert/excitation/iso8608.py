@@ -45,7 +45,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from scipy import special
 
 from motovert._validate import (
     check_choice,
@@ -157,7 +156,18 @@ def check_spatial_band(band):
 def band_integral(gd, n0, w, a, b):
     """Closed form of the integral of Gd(n) over [a, b], stable for narrow bins and w ~ 1."""
     log_ratio = np.log(b / a)
-    return gd * n0**w * a ** (1.0 - w) * log_ratio * special.exprel((1.0 - w) * log_ratio)
+    return gd * n0**w * a ** (1.0 - w) * log_ratio * _exprel((1.0 - w) * log_ratio)
+
+
+def _exprel(x):
+    """``(exp(x) - 1) / x``, 1 at x = 0, to round-off (``expm1`` keeps small x exact).
+
+    numpy's own, not ``scipy.special.exprel``: importing scipy.special would add about
+    half a second to every command that touches a road.
+    """
+    x = np.asarray(x, dtype=float)
+    safe = np.where(x == 0.0, 1.0, x)
+    return np.where(x == 0.0, 1.0, np.expm1(safe) / safe)
 
 
 # --------------------------------------------------------------------------- classes

@@ -22,7 +22,7 @@ __all__ = ["build_report", "write_report", "render_summary", "Context", "WORKER_
 #: Sections computed by a forked worker while this process computes the others (where
 #: fork is available): they need python-control and scipy.signal, whose imports alone
 #: take as long as every other section, and nothing of the other sections.
-WORKER_SECTIONS = frozenset({"ride", "bump", "rider", "active", "tuning"})
+WORKER_SECTIONS = frozenset({"bump", "rider", "active"})
 
 
 def build_report(model="motorcycle", params=None, *, progress=None, **settings):
@@ -49,7 +49,7 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     ctx = Context(model=model, params=model.params(params), **settings)
     ctx.check_bump_grid()
     linearise(ctx)  # the set the linear sections analyse (suspension hardware)
-    import matplotlib  # before any fork: every process needs it
+    import matplotlib  # before any fork: every process needs it (python-control too)
     import matplotlib.pyplot  # noqa: F401
 
     built = {}  # anchor -> (html, data, summary lines)
