@@ -26,25 +26,35 @@ def log_label(value, _pos=None):
     return "10" + str(exponent).translate(_SUPERSCRIPT)
 
 
+#: Decades [Hz] the minor grid of :func:`frequency_log_axes` covers (clipped to the view).
+MINOR_GRID_DECADES = range(-6, 7)
+
+
 def frequency_log_axes(ax, log_y=True):
-    """Log frequency axis labelled 0.1, 1, 10 ... [Hz], minor ticks only at 2 and 5.
+    """Log frequency axis labelled 0.1, 1, 10 ... [Hz], a light grid at 2 and 5 per decade.
 
     A log axis with all eight minor ticks per decade (and their labels on short
-    ranges) is what made the report slow to draw; two per decade are enough to read
-    a frequency, and the y axis keeps its decades only, labelled by :func:`log_label`.
+    ranges) is what made the report slow to draw.  Two grid lines per decade are enough
+    to read a frequency; they are one line collection (from 1e-6 to 1e6 Hz, clipped to
+    the view and left out of autoscaling), not minor ticks, each of which matplotlib
+    draws as five artists.  The y axis keeps its decades only, labelled by
+    :func:`log_label`.
     """
     import matplotlib.ticker as mt
+    from matplotlib.collections import LineCollection
 
     ax.set_xscale("log")
     ax.xaxis.set_major_formatter(mt.FuncFormatter(log_label))
-    ax.xaxis.set_minor_locator(mt.LogLocator(subs=(2.0, 5.0)))
-    ax.xaxis.set_minor_formatter(mt.NullFormatter())
+    ax.xaxis.set_minor_locator(mt.NullLocator())
     if log_y:
         ax.set_yscale("log")
         ax.yaxis.set_major_formatter(mt.FuncFormatter(log_label))
         ax.yaxis.set_minor_locator(mt.NullLocator())
     ax.grid(True, which="major", lw=0.4)
-    ax.grid(True, which="minor", axis="x", lw=0.2, color="0.85")
+    minor = [m * 10.0 ** d for d in MINOR_GRID_DECADES for m in (2.0, 5.0)]
+    grid = LineCollection([[(x, 0.0), (x, 1.0)] for x in minor], colors="0.85",
+                          linewidths=0.2, transform=ax.get_xaxis_transform(), zorder=0.5)
+    ax.add_collection(grid, autolim=False)
 
 
 def panel_axes(ax, count, figsize, *, sharex=False, cols=1):

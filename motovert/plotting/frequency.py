@@ -39,6 +39,11 @@ def _break_wraps(f, deg):
     return np.insert(f, jumps, np.nan), np.insert(deg, jumps, np.nan)
 
 
+def _legend(ax, handles, size):
+    ax.legend(handles=handles, fontsize=size, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0)
+
+
 def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_phase=True,
               max_points=None, ax=None, fig=None):
     """Bode plot of several outputs on one figure, frequency in Hz.
@@ -46,8 +51,9 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
     Gains with the same unit (e.g. ``m / m`` for bounce and travel, ``N / m`` for tyre
     loads) share a magnitude axes; one phase axes [deg] follows at the bottom.  Each
     output has one colour and each input one line style, the same in every panel; each
-    line is labelled ``"<output> / <input>"`` and the phase legend names the colours and
-    styles.
+    line is labelled ``"<output> / <input>"``.  Each name is keyed once: a magnitude
+    panel's legend names its outputs (colours), the phase legend (or without phase the
+    top panel's) the inputs (line styles).
 
     Parameters
     ----------
@@ -107,6 +113,10 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
     if own_layout:
         fig.subplots_adjust(left=0.1, right=0.72, top=1 - 0.45 / height,
                             bottom=0.55 / height, hspace=0.12)
+    from matplotlib.lines import Line2D
+
+    input_key = [Line2D([], [], color="k", ls=dash[(outputs[0], i)], label=f"from {i}")
+                 for i in inputs]
     f = result.freq_hz
     peaks = [int(np.argmax(np.abs(result.get(o, i)))) for o, i in pairs_all]
     idx = _thin(f.size, max_points, peaks)
@@ -117,8 +127,13 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
                     color=colour[(o, i)], ls=dash[(o, i)], label=f"{o} / {i}")
         frequency_log_axes(ax, log_y=not db)
         ax.set_ylabel(f"|H| [dB re 1 {unit}]" if db else f"|H| [{unit}]")
-        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                  borderaxespad=0.0)
+        # one entry per output (its colour), not per line: a legend entry costs about
+        # as much to lay out as the rest of its panel's text
+        handles = [Line2D([], [], color=colour[(o, inputs[0])], label=o)
+                   for o in dict.fromkeys(o for o, _ in pairs)]
+        if not phase and ax is axes[0]:
+            handles += input_key
+        _legend(ax, handles, "small")
     if phase:
         ax = axes[-1]
         for o, i in pairs_all:
@@ -132,14 +147,7 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
         if wrap_phase:
             ax.set_ylim(-185, 185)
             ax.set_yticks([-180, -90, 0, 90, 180])
-        from matplotlib.lines import Line2D
-
-        handles = [Line2D([], [], color=colour[(o, inputs[0])], label=o) for o in outputs]
-        if len(inputs) > 1:
-            handles += [Line2D([], [], color="k", ls=dash[(outputs[0], i)], label=f"from {i}")
-                        for i in inputs]
-        ax.legend(handles=handles, fontsize="x-small", loc="upper left",
-                  bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        _legend(ax, input_key, "small")  # the outputs' colours are keyed above
     axes[-1].set_xlabel("frequency [Hz]")
     title = f"{result.model}" + (f" ({result.params})" if result.params else "")
     if result.speed is not None:
