@@ -51,21 +51,24 @@ def best(fn, repeat):
 
 
 _FRESH = """
-import resource, sys, time
-start = time.perf_counter()
-from motovert.report import write_report
-write_report(sys.argv[1], "motorcycle", "sport", force=True, progress=None)
+import os, resource, sys
+from motovert.cli import main, _nothing_left_running
+status = main(["report", "--out", sys.argv[1], "--force", "--json"])
 me = resource.getrusage(resource.RUSAGE_SELF)
 kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-print(time.perf_counter() - start, me.ru_utime + me.ru_stime, kids.ru_utime + kids.ru_stime)
+print("RUSAGE", me.ru_utime + me.ru_stime, kids.ru_utime + kids.ru_stime, flush=True)
+if status == 0 and _nothing_left_running():  # as the console script leaves
+    os._exit(0)
+sys.exit(status)
 """
 
 
 def cli_run(out, jobs=None):
     """``motovert report`` in a fresh process: wall [s], its own CPU [s], its children's CPU.
 
-    Wall is the whole process (interpreter start included); the CPU figures are
-    measured inside it (``getrusage`` of itself and of the children it drew figures in).
+    The command line's own ``main`` and exit (the console script's), so wall is what a
+    user waits for: interpreter start to process end.  The CPU figures are measured
+    inside it (``getrusage`` of itself and of the children it drew figures in).
     """
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     env.pop("PYTHONDONTWRITEBYTECODE", None)
@@ -75,8 +78,9 @@ def cli_run(out, jobs=None):
     done = subprocess.run([sys.executable, "-c", _FRESH, out], check=True, env=env, cwd=ROOT,
                           capture_output=True, text=True)
     wall = time.perf_counter() - w
-    _, own, children = map(float, done.stdout.split())
-    return wall, own, children
+    line = next(t for t in done.stdout.splitlines() if t.startswith("RUSAGE"))
+    _, own, children = line.split()
+    return wall, float(own), float(children)
 
 
 def best_cli(tmp, repeat):

@@ -24,6 +24,13 @@ __all__ = ["build_report", "write_report", "render_summary", "Context", "WORKER_
 #: take as long as every other section, and nothing of the other sections.
 WORKER_SECTIONS = frozenset({"bump", "rider", "active"})
 
+#: Imported before the worker is forked: this process's sections need them (the ride's
+#: Lyapunov and special functions, the tuning's optimiser) and python-control imports
+#: them in the worker too.  Imported once, before the fork, instead of once in each
+#: process after it: about 1.5 s less CPU, and the worker's chain is no longer (its own
+#: python-control import is that much shorter).
+SHARED_IMPORTS = ("scipy.linalg", "scipy.special", "scipy.optimize")
+
 
 def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     """Compute the report.
@@ -49,8 +56,13 @@ def build_report(model="motorcycle", params=None, *, progress=None, **settings):
     ctx = Context(model=model, params=model.params(params), **settings)
     ctx.check_bump_grid()
     linearise(ctx)  # the set the linear sections analyse (suspension hardware)
+    import importlib
+
     import matplotlib  # before any fork: every process needs it (python-control too)
     import matplotlib.pyplot  # noqa: F401
+
+    for name in SHARED_IMPORTS:
+        importlib.import_module(name)
 
     built = {}  # anchor -> (html, data, summary lines)
     with (matplotlib.rc_context(REPORT_RC),  # inherited by every child forked inside
