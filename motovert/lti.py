@@ -28,9 +28,13 @@ from motovert.models import as_model
 
 __all__ = ["state_space", "single_road_state_space", "transfer_function",
            "symbolic_transfer_function", "realisation", "pade_delay", "pade_order_for",
-           "append_rear_delay", "MAX_PADE_ORDER"]
+           "append_rear_delay", "grows_with_road_velocity", "MAX_PADE_ORDER"]
 
 ROAD_FORMS = ("displacement", "velocity")
+
+# A road-velocity growth coefficient below this share of the sizes of its terms is zero:
+# it comes from exactly cancelling products (round-off ~1e-16 of them).
+_GROWTH_ZERO = 1e-9
 
 
 def _output_matrices(model, numeric, names):
@@ -78,8 +82,7 @@ def realisation(model, numeric, *, road="displacement", outputs=None):
         B = np.block([[G, np.zeros((n, nf))], [Minv @ (Er - Cd @ G), Minv @ Ef]])
         C = np.hstack([Yq, Yv])
         D_road = Y["qd"] @ G + Y["qdd"] @ Minv @ (Er - Cd @ G) + Y["road"]
-        improper = Y["qdd"] @ G + Y["road_vel"]
-        bad = np.any(np.abs(improper) > 1e-12 * (1 + np.abs(C).max(initial=0)), axis=1)
+        bad = grows_with_road_velocity(M, Ev, Y["qdd"], Y["road_vel"])
         if bad.any():
             culprits = [nm for nm, b in zip(names, bad, strict=True) if b]
             if not default:
@@ -106,6 +109,30 @@ def realisation(model, numeric, *, road="displacement", outputs=None):
         inputs = [f"{r}_vel" for r in model.road_inputs] + model.force_inputs
     return {"A": A, "B": B, "C": C, "D": D, "states": states, "inputs": inputs,
             "outputs": names}
+
+
+def grows_with_road_velocity(M, E_road_vel, Y_qdd, Y_road_vel):
+    """Whether each output's road response grows like ``s`` at high frequency, batch + (n_out,).
+
+    With ``M q'' + C q' + K q = E_r r + E_v r'`` and ``y = Yq q + Yqd q' + Yqdd q'' + D0 r +
+    D1 r'``, at high frequency ``q -> M^-1 E_v r / s``, so ``H(s) -> s P1 + O(1)`` with
+    ``P1 = Yqdd M^-1 E_v + D1``: nonzero for an output that follows the road velocity
+    through a damper straight to the road (a tyre force with tyre damping, an unsprung
+    acceleration).  On an ISO 8608 road (flat velocity PSD for waviness 2) such an output
+    has no finite RMS, however far beyond the band its crossover ``k/c`` lies.
+
+    Parameters
+    ----------
+    M : ndarray (..., n, n)
+    E_road_vel : ndarray (..., n, n_road)
+        The road-velocity map, restricted to the roads of interest.
+    Y_qdd, Y_road_vel : ndarray (..., n_out, n), (..., n_out, n_road)
+        The outputs' rows on the accelerations and on the road velocities.
+    """
+    G = np.linalg.solve(M, E_road_vel)
+    P1 = Y_qdd @ G + Y_road_vel
+    size = np.abs(Y_qdd) @ np.abs(G) + np.abs(Y_road_vel)
+    return (np.abs(P1) > _GROWTH_ZERO * size).any(axis=-1)
 
 
 def _select_inputs(real, model, inputs, road):

@@ -17,14 +17,12 @@ import sympy as sp
 from motovert._validate import check_positive, name_list
 from motovert.errors import InputError
 from motovert.graph import numeric_function, state_matrix
+from motovert.lti import grows_with_road_velocity
 
 # Eigendecomposition of A is used for the state-space resolvent while cond(V) stays below
 # this; the round-off of C V diag(1/(s - lambda)) V^-1 B is then ~cond(V) eps ~ 1e-10.
 EIG_COND_LIMIT = 1e6
 _SOLVE_CHUNK = 2048  # frequencies per batched solve of the state-space fallback
-# A road-velocity growth coefficient below this share of the sizes of its terms is zero:
-# it comes from exactly cancelling products (round-off ~1e-16 of them).
-_GROWTH_ZERO = 1e-9
 
 # --------------------------------------------------------------------------- systems
 
@@ -225,30 +223,6 @@ class Plant:
                              f"{freq_hz[np.flatnonzero(~ok)[0]]:g} Hz: a pole on the imaginary "
                              "axis lies on the frequency grid")
         return H
-
-
-def grows_with_road_velocity(M, E_road_vel, Y_qdd, Y_road_vel):
-    """Whether each output's road response grows like ``s`` at high frequency, batch + (n_out,).
-
-    With ``M q'' + C q' + K q = E_r r + E_v r'`` and ``y = Yq q + Yqd q' + Yqdd q'' + D0 r +
-    D1 r'``, at high frequency ``q -> M^-1 E_v r / s``, so ``H(s) -> s P1 + O(1)`` with
-    ``P1 = Yqdd M^-1 E_v + D1``: nonzero for an output that follows the road velocity
-    through a damper straight to the road (a tyre force with tyre damping, an unsprung
-    acceleration).  On an ISO 8608 road (flat velocity PSD for waviness 2) such an output
-    has no finite RMS, however far beyond the band its crossover ``k/c`` lies.
-
-    Parameters
-    ----------
-    M : ndarray (..., n, n)
-    E_road_vel : ndarray (..., n, n_road)
-        The road-velocity map, restricted to the roads of interest.
-    Y_qdd, Y_road_vel : ndarray (..., n_out, n), (..., n_out, n_road)
-        The outputs' rows on the accelerations and on the road velocities.
-    """
-    G = np.linalg.solve(M, E_road_vel)
-    P1 = Y_qdd @ G + Y_road_vel
-    size = np.abs(Y_qdd) @ np.abs(G) + np.abs(Y_road_vel)
-    return (np.abs(P1) > _GROWTH_ZERO * size).any(axis=-1)
 
 
 def _second_order_response(model, numeric, s, inputs, outputs):

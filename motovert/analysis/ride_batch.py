@@ -405,8 +405,8 @@ def _weights(setup, f):
 
 def _improper(model, numeric, Y, rows, roads):
     """(m, n_out): the outputs of the sets ``rows`` whose response grows like s (no finite
-    variance above the band; :func:`~motovert.analysis.plant.grows_with_road_velocity`)."""
-    from motovert.analysis.plant import grows_with_road_velocity
+    variance above the band; :func:`~motovert.lti.grows_with_road_velocity`)."""
+    from motovert.lti import grows_with_road_velocity
 
     cols = [model.road_inputs.index(r) for r in roads]
     M = numeric.M[rows]
