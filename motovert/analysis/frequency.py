@@ -225,7 +225,11 @@ class FrequencyResponse:
         return f"{out or '-'} / {inp or '-'}"
 
     def peak(self, output, input):
-        """The largest gain from ``input`` to ``output``.
+        """The largest gain from ``input`` to ``output`` on this response's frequency grid.
+
+        The grid's own maximum, not a refined resonance: the true peak lies within one
+        grid step of ``frequency_hz``, and its gain is at least ``gain`` (a lightly damped
+        mode between two grid points is higher; a finer grid near the peak refines both).
 
         Returns
         -------

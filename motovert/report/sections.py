@@ -369,8 +369,11 @@ def bode(ctx):
         data["single_road"] = single.to_dict()
     html += table([Column("output"), Column("meaning"), Column("input"),
                    Column("peak at", "Hz"), Column("peak gain |H|"), Column("unit of |H|")],
-                  rows, caption="peaks of the transmissibilities (the gain in the unit of "
-                                "its row)", table_id="peaks")
+                  rows, caption=f"peaks of the transmissibilities: the largest gain on the "
+                                f"grid of {per_wheel.freq_hz.size} log-spaced frequencies "
+                                f"{per_wheel.freq_hz[0]:g}-{per_wheel.freq_hz[-1]:g} Hz "
+                                "(a lightly damped peak between two grid points is a little "
+                                "higher), in the unit of its row", table_id="peaks")
     data["peaks"] = [{"output": r[0], "input": r[2], "frequency_hz": r[3], "gain": r[4],
                       "unit": r[5]} for r in rows]
     return html, data
