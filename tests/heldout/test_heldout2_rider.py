@@ -1,0 +1,93 @@
+"""Held-out physics, a heavy touring motorcycle with a heavy rider on a soft seat and damped
+tyres (``motorcycle_rider``): modes with their shapes and energies, single-road responses of
+every rider output, random roads of other wavinesses and speeds judged at the rider, all
+against :mod:`references.heldout2` (hand-written Lagrangian, complex solve, our quadrature)."""
+
+import math
+
+import numpy as np
+import pytest
+from references.heldout import check_modes, params_file, rms_from_psd
+from references.heldout2 import (
+    TOUR,
+    rider_matrices,
+    rider_response,
+    road_psd,
+    undamped_modes,
+    weighting_gain,
+)
+
+from motovert.frequency import frequency_response
+from motovert.modal import modal_analysis
+from motovert.ride import ride_response
+
+# Log grid for the RMS integrals: the delayed rear makes every PSD ripple with period
+# V/(a+b) = 5.7-22 Hz here; 40 000 points up to 3 kHz keep > 10 points per ripple.  Beyond
+# 3 kHz every integrand used is below 1e-8 of its peak (the accelerations at the rider and
+# the seat fall like f^-6 and f^-2 times G(f); the travels like G(f)).  The grid starts far
+# below the lowest mode; with w = 1.6 the travels' integrand ~ f^(2 - w) at 0, converging.
+GRID = np.logspace(-4, math.log10(3e3), 40_001)
+
+
+@pytest.fixture(scope="module")
+def tour_file(tmp_path_factory):
+    return str(params_file(tmp_path_factory, "motorcycle_rider", "tour", TOUR))
+
+
+def test_tour_modes_shapes_and_energies(tour_file):
+    M, C, K, _, _ = rider_matrices(TOUR)
+    result = modal_analysis("motorcycle_rider", tour_file)
+    check_modes(result, M, C, K)
+    hz, shapes, energy = undamped_modes(M, K)
+    coords = ["z_s", "theta", "z_uf", "z_ur", "z_r"]
+    for mode in result.modes:
+        i = int(np.argmin(np.abs(hz - mode.undamped_frequency_hz)))
+        # well separated frequencies (1.5-15 Hz, none within 5 %): the eigenvectors are
+        # determined to ~1e-12; 1e-8 leaves margin for the two solvers' round-off.
+        assert np.allclose([mode.shape[c] for c in coords], shapes[:, i], atol=1e-8), mode.name
+        assert np.allclose([mode.energy[c] for c in coords], energy[:, i], atol=1e-8), mode.name
+    # the rider's own mode holds most of its kinetic energy in z_r; the hops in the wheels
+    names = {mode.name: mode for mode in result.modes}
+    assert max(names["rider"].energy, key=names["rider"].energy.get) == "z_r"
+    assert max(names["front hop"].energy, key=names["front hop"].energy.get) == "z_uf"
+    assert max(names["rear hop"].energy, key=names["rear hop"].energy.get) == "z_ur"
+
+
+def test_tour_single_road_response_of_every_rider_output(tour_file):
+    V = 23.0
+    f = np.logspace(-1, 2, 250)
+    ours = rider_response(TOUR, f, V)
+    fr = frequency_response("motorcycle_rider", tour_file, freq_hz=f, speed=V, inputs=["road"],
+                            outputs=list(ours))
+    for name, h in ours.items():
+        # a 5x5 complex solve both ways: round-off, 1e-9 of the response's largest value
+        assert np.allclose(fr.get(name, "road"), h, rtol=1e-9, atol=1e-12 * np.abs(h).max()), \
+            name
+
+
+@pytest.mark.parametrize("speed, waviness, gd", [(23.0, 2.6, 3.1e-4), (9.0, 1.6, 1.2e-4),
+                                                  (35.0, 3.0, 5e-5)])
+def test_tour_ride_at_the_rider_on_other_wavinesses(tour_file, speed, waviness, gd):
+    H = rider_response(TOUR, GRID, speed)
+    road = road_psd(GRID, speed, gd, waviness)
+    names = ["acc_r", "acc_seat", "travel_seat", "seat_force", "travel_front", "travel_rear"]
+    ride = ride_response("motorcycle_rider", tour_file, gd_n0=gd, speed=speed,
+                         waviness=waviness, outputs=names + ["acc_theta"], exposure_s=5400.0)
+    assert ride.comfort_point == "acc_r" and not ride.band_limited
+    # 0.2 %: motovert's band 0.05-500 Hz with power-law tails against our 1e-4-3e3 Hz
+    # grid; measured agreement ~1e-6 (these outputs all converge at both ends).
+    for name in names:
+        ours = rms_from_psd(GRID, np.abs(H[name]) ** 2 * road)
+        assert ride.rms[name] == pytest.approx(ours, rel=2e-3), name
+    a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID) * np.abs(H["acc_r"])) ** 2 * road)
+    a_we = rms_from_psd(GRID, (weighting_gain("We", GRID) * np.abs(H["acc_theta"])) ** 2 * road)
+    assert ride.weighted_acc_wk == pytest.approx(a_wk, rel=2e-3)
+    assert ride.weighted_acc_we == pytest.approx(a_we, rel=2e-3)
+    # ISO 2631-1 eq. (10) with k_ry = 0.4 m/rad; 6.3.2 eVDV = 1.4 a_w T^(1/4); Annex B eq.
+    # (B.1): the caution zone 0.45-0.9 m/s^2 at 8 h scales as T^(-1/2).
+    assert ride.weighted_acc_total == pytest.approx(math.hypot(a_wk, 0.4 * a_we), rel=2e-3)
+    assert ride.vdv_estimated == pytest.approx(1.4 * a_wk * 5400.0**0.25, rel=2e-3)
+    health = ride.comfort_detail["health"]
+    scale = math.sqrt(8 * 3600.0 / 5400.0)
+    assert (health["lower"], health["upper"]) == pytest.approx((0.45 * scale, 0.9 * scale),
+                                                               rel=1e-12)
