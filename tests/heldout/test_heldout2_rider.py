@@ -91,3 +91,35 @@ def test_tour_ride_at_the_rider_on_other_wavinesses(tour_file, speed, waviness, 
     scale = math.sqrt(8 * 3600.0 / 5400.0)
     assert (health["lower"], health["upper"]) == pytest.approx((0.45 * scale, 0.9 * scale),
                                                                rel=1e-12)
+
+
+# Three riders at once: seat, rider position and the rear tyre's damping varied together.
+RIDERS = {"k_r": [45000.0, 61000.0, 90000.0], "c_r": [900.0, 1900.0, 3100.0],
+          "l_r": [0.05, 0.21, 0.33], "c_tr": [0.0, 260.0, 600.0]}
+
+
+@pytest.mark.parametrize("waviness", [2.0, 2.4])
+def test_tour_ride_batch_of_riders(tour_file, waviness):
+    """ride_batch: the closed form (w = 2) and the spectral path (w = 2.4) row by row
+    against our quadrature for each set, two speeds, two classes (Gd(n0) of B and E)."""
+    from motovert.analysis.ride_batch import ride_batch
+
+    names = ["acc_r", "acc_seat", "travel_seat", "seat_force", "travel_rear"]
+    speeds, classes = [11.0, 29.0], {"B": 64e-6, "E": 4096e-6}
+    batch = ride_batch("motorcycle_rider", tour_file, samples=RIDERS, road_classes="BE",
+                       speeds=speeds, waviness=waviness, outputs=names)
+    assert batch.valid.all()
+    for i in range(3):
+        v = dict(TOUR, **{k: vals[i] for k, vals in RIDERS.items()})
+        for j, V in enumerate(speeds):
+            H = rider_response(v, GRID, V)
+            for k, gd in enumerate(classes.values()):
+                road = road_psd(GRID, V, gd, waviness)
+                # 2e-3 as for ride_response (closed form: exact; spectral: its grid)
+                for name in names:
+                    ours = rms_from_psd(GRID, np.abs(H[name]) ** 2 * road)
+                    assert batch.rms[name][i, j, k] == pytest.approx(ours, rel=2e-3), \
+                        (name, i, V, gd)
+                a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID)
+                                           * np.abs(H["acc_r"])) ** 2 * road)
+                assert batch.weighted_acc_wk[i, j, k] == pytest.approx(a_wk, rel=2e-3)
