@@ -123,3 +123,47 @@ def test_tour_ride_batch_of_riders(tour_file, waviness):
                 a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID)
                                            * np.abs(H["acc_r"])) ** 2 * road)
                 assert batch.weighted_acc_wk[i, j, k] == pytest.approx(a_wk, rel=2e-3)
+
+
+def test_tour_elasticities_at_the_rider(tmp_path_factory):
+    """Analytic elasticities of the ride metrics (comfort judged at the rider, acc_r)
+    against central differences of our own quadrature, tyres undamped (sensitivity refuses
+    a tyre force that follows the road velocity)."""
+    from references.heldout import G
+
+    from motovert.analysis.sensitivity import sensitivity
+
+    v0 = dict(TOUR, c_tf=0.0, c_tr=0.0)
+    path = str(params_file(tmp_path_factory, "motorcycle_rider", "tour_bare", v0))
+    V, gd = 23.0, 1024e-6
+    grid = np.logspace(-3, math.log10(3e3), 20_001)
+
+    def metrics(v):
+        H = rider_response(v, grid, V)
+        road = road_psd(grid, V, gd, 2.0)
+        rms = {n: rms_from_psd(grid, np.abs(H[n]) ** 2 * road)
+               for n in ("travel_front", "travel_rear", "tire_force_front", "tire_force_rear")}
+        wb = v["a"] + v["b"]
+        front = G * (v["m_s"] * v["b"] + v["m_r"] * (v["b"] - v["l_r"])) / wb + v["m_uf"] * G
+        rear = G * (v["m_s"] * v["a"] + v["m_r"] * (v["a"] + v["l_r"])) / wb + v["m_ur"] * G
+        return {"weighted_acc_wk": rms_from_psd(
+                    grid, (weighting_gain("Wk", grid) * np.abs(H["acc_r"])) ** 2 * road),
+                "travel_front": rms["travel_front"], "travel_rear": rms["travel_rear"],
+                # the worse wheel's sigma_F / F_static
+                "tire_load_ratio": max(rms["tire_force_front"] / front,
+                                       rms["tire_force_rear"] / rear)}
+
+    s = sensitivity("motorcycle_rider", path, road_class="D", speed=V)
+    base = metrics(v0)
+    for name, value in base.items():
+        assert s.values["ride"][name] == pytest.approx(value, rel=2e-3), name
+    h = 1e-4
+    for key in ("k_r", "c_r", "l_r", "m_r", "a"):
+        up, down = metrics(dict(v0, **{key: v0[key] * (1 + h)})), \
+            metrics(dict(v0, **{key: v0[key] * (1 - h)}))
+        for name in base:
+            ours = (math.log(up[name]) - math.log(down[name])) / (2 * h)
+            # central differences: truncation ~h^2 = 1e-8, the quadrature's error cancels
+            # between the two (same grid): measured < 3e-5; 2e-4 absolute on elasticities
+            # of order 0.005-0.6
+            assert s.ride[name][key] == pytest.approx(ours, abs=2e-4), (name, key)
