@@ -167,3 +167,22 @@ def test_tour_elasticities_at_the_rider(tmp_path_factory):
             # between the two (same grid): measured < 3e-5; 2e-4 absolute on elasticities
             # of order 0.005-0.6
             assert s.ride[name][key] == pytest.approx(ours, abs=2e-4), (name, key)
+
+
+def test_tour_ride_lyapunov_cross_check(tour_file):
+    """method="lyapunov" (Pade delay, white road velocity) on the damped-tyre rider bike:
+    the tyre forces follow the road velocity (infinite RMS) and the absolute heights
+    drift, so they are omitted; the rest equal our quadrature."""
+    V, gd = 23.0, 3.1e-4
+    H = rider_response(TOUR, GRID, V)
+    road = road_psd(GRID, V, gd, 2.0)
+    ride = ride_response("motorcycle_rider", tour_file, gd_n0=gd, speed=V, method="lyapunov")
+    assert {"tire_force_front", "tire_force_rear", "z_r", "z_s"} <= set(ride.omitted)
+    for name in ("acc_r", "acc_s", "acc_seat", "travel_seat", "seat_force", "travel_front",
+                 "travel_rear", "susp_force_rear"):
+        # measured 1e-11 (travels, rider) to 1.6e-5 (frame accelerations, whose f^-2 tail
+        # beyond our 3 kHz grid is what differs); 1e-4
+        assert ride.rms[name] == pytest.approx(rms_from_psd(GRID, np.abs(H[name]) ** 2 * road),
+                                               rel=1e-4), name
+    a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID) * np.abs(H["acc_r"])) ** 2 * road)
+    assert ride.weighted_acc_wk == pytest.approx(a_wk, rel=1e-4)
