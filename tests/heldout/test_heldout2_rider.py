@@ -186,3 +186,26 @@ def test_tour_ride_lyapunov_cross_check(tour_file):
                                                rel=1e-4), name
     a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID) * np.abs(H["acc_r"])) ** 2 * road)
     assert ride.weighted_acc_wk == pytest.approx(a_wk, rel=1e-4)
+
+
+def test_tour_cli_ride_at_the_seat(tour_file, capsys):
+    """The CLI's options reach the numbers: the upper bound of class B (128e-6 m^3), the
+    comfort point moved to the frame's seat point, a 30 min exposure."""
+    import json
+
+    from motovert.cli import main
+
+    V = 17.0
+    assert main(["ride", "--model", "motorcycle_rider", "--params", tour_file,
+                 "--road-class", "B", "--bound", "upper", "--speed", str(V),
+                 "--comfort-output", "acc_seat", "--exposure", "1800", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["gd_n0"] == pytest.approx(128e-6, rel=1e-12)
+    H = rider_response(TOUR, GRID, V)
+    road = road_psd(GRID, V, 128e-6, 2.0)
+    a_wk = rms_from_psd(GRID, (weighting_gain("Wk", GRID) * np.abs(H["acc_seat"])) ** 2 * road)
+    # 2e-3 as for ride_response; eVDV 1.4 a_w T^(1/4) with T = 1800 s
+    assert data["weighted_acc_wk"] == pytest.approx(a_wk, rel=2e-3)
+    assert data["vdv_estimated"] == pytest.approx(1.4 * a_wk * 1800.0**0.25, rel=2e-3)
+    assert data["rms"]["acc_r"] == pytest.approx(
+        rms_from_psd(GRID, np.abs(H["acc_r"]) ** 2 * road), rel=2e-3)
