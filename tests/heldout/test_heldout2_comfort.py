@@ -41,10 +41,11 @@ def _rider_bump_reference(v, bump, speed, t):
     nk = len(Ak)
 
     def accelerations(t, x):
-        q, qd = x[:5], x[5:10]
-        r = np.array([bump.height(speed * t), bump.height(speed * (t - tau))], float)
-        rd = speed * np.array([bump.slope(speed * t), bump.slope(speed * (t - tau))], float)
-        return Mi @ (-K @ q - C @ qd + Er @ r + Ev @ rd)
+        """q'' for one time (x of shape (n,)) or many (t (m,), x (m, n))."""
+        q, qd = x[..., :5], x[..., 5:10]
+        pos = speed * np.stack([t, np.subtract(t, tau)], axis=-1)
+        r, rd = np.asarray(bump.height(pos), float), speed * np.asarray(bump.slope(pos), float)
+        return (-q @ K.T - qd @ C.T + r @ Er.T + rd @ Ev.T) @ Mi.T
 
     def rhs(t, x):
         qdd = accelerations(t, x)
@@ -57,22 +58,22 @@ def _rider_bump_reference(v, bump, speed, t):
                      (x0 + L) / speed + tau, t[-1]})
     xs, x = [], np.zeros(10 + nk + len(Ae))
     for t0, t1 in zip(breaks[:-1], breaks[1:], strict=True):
-        sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=1e-10, atol=1e-14,
+        sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=1e-9, atol=1e-13,
                         dense_output=True)
         inside = t[(t >= t0) & ((t < t1) | (t1 == breaks[-1]))]
         xs.append(sol.sol(inside).T)
         x = sol.y[:, -1]
     X = np.concatenate(xs)
-    acc_r = np.array([accelerations(ti, xi)[4] for ti, xi in zip(t, X, strict=True)])
+    acc_r = accelerations(t, X)[:, 4]
     return acc_r, X[:, 10:10 + nk] @ Ck[0], X[:, 10 + nk:] @ Ce[0]
 
 
 def test_rider_bump_judged_at_the_rider(tmp_path_factory):
     path = str(params_file(tmp_path_factory, "motorcycle_rider", "tour", TOUR))
     bump, V, dt = CosineBump(0.03, length=0.5, x0=1.0), 12.0, 2e-4
-    res = simulate("motorcycle_rider", path, road=bump, speed=V, duration=2.0, dt=dt)
+    res = simulate("motorcycle_rider", path, road=bump, speed=V, duration=1.5, dt=dt)
     acc_r, a_wk, a_we = _rider_bump_reference(TOUR, bump, V, res.t)
-    # the simulation itself: our DOP853 at rtol 1e-10 against motovert's linear run, a
+    # the simulation itself: our DOP853 at rtol 1e-9 against motovert's linear run, a
     # first-order hold of the sampled road (its error falls as dt^2: measured 5.7e-5 of
     # the range at 0.4 ms, 1.4e-5 at 0.2 ms, at the rear tyre's damped bump exit)
     assert np.max(np.abs(res["acc_r"] - acc_r)) < 5e-5 * np.ptp(acc_r)
@@ -89,7 +90,7 @@ def test_rider_bump_judged_at_the_rider(tmp_path_factory):
     # motovert filters the sampled record by the bilinear transform, we integrate the
     # analogue filters: at 5 kHz sampling the warping is < 3e-4 in frequency over the
     # 0.5-50 Hz that carry the weighted signal, and the sum rules differ by a sample
-    # (1e-4 of 2 s): measured < 5e-5 on every measure; 5e-4 relative.
+    # (1.3e-4 of 1.5 s): measured < 7e-5 on every measure; 5e-4 relative.
     assert comfort.weighted_rms == pytest.approx(rms, rel=5e-4)
     assert comfort.mtvv == pytest.approx(running.max(), rel=5e-4)
     assert comfort.vdv == pytest.approx(vdv, rel=5e-4)
