@@ -113,7 +113,7 @@ def weighting_gain(kind, f):
 
 
 def weighting_ss(kind):
-    """A controllable state-space (A, B, C, D) of the weighting (strictly... D = 0)."""
+    """A state-space realisation (A, B, C, D) of the weighting (strictly proper: D = 0)."""
     return ss.tf2ss(*weighting_tf(kind))
 
 
