@@ -6,12 +6,13 @@ Numbers in, verdicts out (no filtering): public through :mod:`motovert.comfort`.
 import math
 from types import MappingProxyType
 
+from motovert._defaults import EXPOSURE_RANGE_S
 from motovert._validate import check_nonnegative, check_positive
 from motovert.errors import InputError
 
 __all__ = ["MULTIPLYING_FACTORS", "COMFORT_BANDS", "HEALTH_CAUTION_8H", "DEFAULT_EXPOSURE_S",
            "comfort_reaction", "health_guidance", "estimated_vdv", "vector_sum",
-           "spectral_comfort"]
+           "spectral_comfort", "check_exposure", "EXPOSURE_RANGE_S"]
 
 #: ISO 2631-1 Table 1 multiplying factors k for comfort, seated person, seat surface:
 #: translations x, y, z [-] and rotations rx (roll), ry (pitch), rz (yaw) [m/rad].
@@ -69,9 +70,16 @@ def comfort_reaction(a_w):
     return " / ".join(label for lo, hi, label in COMFORT_BANDS if lo <= a_w < hi)
 
 
-def _exposure(exposure_s):
-    return check_positive(exposure_s, "exposure", "s", label="daily exposure duration",
-                          error=InputError)
+def check_exposure(exposure_s):
+    """The daily exposure duration T [s] as a float in :data:`EXPOSURE_RANGE_S`, or
+    InputError naming it, its unit and the range."""
+    exposure = check_positive(exposure_s, "exposure", "s", label="daily exposure duration",
+                              error=InputError)
+    low, high = EXPOSURE_RANGE_S
+    if not low <= exposure <= high:
+        raise InputError(f"daily exposure duration exposure must be between {low:g} and "
+                         f"{high:g} [s] (1 s to 24 h), got {exposure:g}")
+    return exposure
 
 
 def health_guidance(a_w, exposure_s=DEFAULT_EXPOSURE_S):
@@ -107,7 +115,7 @@ def health_guidance(a_w, exposure_s=DEFAULT_EXPOSURE_S):
     """
     a_w = check_nonnegative(a_w, "a_w", "m/s^2", label="weighted RMS acceleration",
                             error=InputError)
-    exposure = _exposure(exposure_s)
+    exposure = check_exposure(exposure_s)
     scale = math.sqrt(8 * 3600.0 / exposure)
     lower, upper = (v * scale for v in HEALTH_CAUTION_8H)
     zone = ("below the caution zone" if a_w < lower else
@@ -130,7 +138,7 @@ def estimated_vdv(a_w, exposure_s=DEFAULT_EXPOSURE_S):
     """
     a_w = check_nonnegative(a_w, "a_w", "m/s^2", label="weighted RMS acceleration",
                             error=InputError)
-    return 1.4 * a_w * _exposure(exposure_s) ** 0.25
+    return 1.4 * a_w * check_exposure(exposure_s) ** 0.25
 
 
 def vector_sum(values):
@@ -187,7 +195,7 @@ def spectral_comfort(point, a_wk, a_we_pitch=None, exposure_s=DEFAULT_EXPOSURE_S
     """
     axes = {"z": a_wk} if a_we_pitch is None else {"z": a_wk, "ry": a_we_pitch}
     total = vector_sum(axes)
-    exposure = _exposure(exposure_s)
+    exposure = check_exposure(exposure_s)
     return {"point": point, "weighted_acc_wk": float(a_wk),
             "weighted_acc_we_pitch": None if a_we_pitch is None else float(a_we_pitch),
             "multiplying_factors": {a: MULTIPLYING_FACTORS[a] for a in axes},

@@ -137,7 +137,7 @@ def test_ride_psd_figure_of_the_rider_model(tmp_path):
      "acceleration [m/s^2], it is in [rad]"),
     (["ride", "--comfort-output", "acc_r"], "unknown comfort_output 'acc_r'"),
     (["ride", "--exposure", "abc"], "daily exposure duration must be a number [s]"),
-    (["ride", "--exposure", "-1"], "daily exposure duration must be > 0 [s]"),
+    (["ride", "--exposure", "-1"], "daily exposure duration must be >= 1 [s]"),
     (["simulate", "--road", "bump", "--comfort-output", "theta"],
      "comfort output 'theta' must be a vertical acceleration [m/s^2], it is in [rad]"),
     (["report", "--comfort-output", "nope"], "unknown comfort output 'nope'"),

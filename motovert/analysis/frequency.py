@@ -120,6 +120,24 @@ def _grid(freq_hz, omega):
     return f
 
 
+#: Largest wheelbase phase 2 pi f tau [rad] of a single road: a double resolves it to
+#: 1.2e-4 rad there (its spacing at 1e12); beyond, the rear wheel's phase is noise and, at
+#: an absurdly low speed, the product overflows.
+MAX_DELAY_PHASE_RAD = 1e12
+
+
+def _check_delay_phase(freq_hz, tau, speed):
+    """Refuse a speed so low that the wheelbase phase at the top frequency is not resolved."""
+    top = float(np.max(freq_hz)) * float(np.max(tau))
+    if not top * 2 * np.pi <= MAX_DELAY_PHASE_RAD:  # also inf, from tau = L / 1e-308
+        wheelbase = float(np.max(tau)) * float(np.min(speed))
+        v_min = 2 * np.pi * float(np.max(freq_hz)) * wheelbase / MAX_DELAY_PHASE_RAD
+        raise InputError(f"forward speed V must be >= {v_min:.3g} [m/s] on this frequency grid "
+                         f"(up to {float(np.max(freq_hz)):g} Hz), got {float(np.min(speed)):g}: "
+                         f"the wheelbase phase 2 pi f L/V would pass {MAX_DELAY_PHASE_RAD:g} "
+                         "rad, beyond what double precision resolves")
+
+
 def _combined_response(plant, freq_hz, inputs, outputs, speed):
     """Response for the user's input names (``road`` replaces a road pair when speed is set).
 
@@ -134,6 +152,7 @@ def _combined_response(plant, freq_hz, inputs, outputs, speed):
     valid = [single] + [n for n in plant.inputs if n not in (front, rear)]
     inputs = plant.check_names(inputs, valid, "input")
     tau = plant.delay(speed)
+    _check_delay_phase(freq_hz, tau, speed)
     raw = [n for n in inputs if n != single]
     H = plant.response(freq_hz, [front, rear] + raw if single in inputs else raw, outputs)
     if single in inputs:

@@ -70,13 +70,17 @@ __all__ = [
 
 import numpy as np
 
-from motovert._iso2631_verdicts import DEFAULT_EXPOSURE_S, comfort_reaction, vector_sum
+from motovert._iso2631_verdicts import (
+    DEFAULT_EXPOSURE_S,
+    check_exposure,
+    comfort_reaction,
+    vector_sum,
+)
 from motovert._validate import check_choice
 from motovert.analysis.ride_lyapunov import lyapunov_response
 from motovert.analysis.ride_results import RideResult, SweepResult
 from motovert.analysis.ride_setup import (
     LIFT_OFF_LOAD_RATIO,
-    check_exposure,
     check_speeds,
     comfort_fields,
     lift_off_verdicts,

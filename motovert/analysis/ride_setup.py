@@ -181,12 +181,6 @@ def lift_off_verdicts(ratio, lift):
                 "threshold_ratio": LIFT_OFF_LOAD_RATIO} for k in ratio}
 
 
-def check_exposure(exposure_s):
-    """The daily exposure duration [s] as a float > 0, or InputError."""
-    return check_positive(exposure_s, "exposure", "s", label="daily exposure duration",
-                          error=InputError)
-
-
 def comfort_fields(setup, aw, awe, exposure_s):
     """RideResult keywords of the ISO 2631-1 verdict (spectral_comfort) at the point."""
     if aw is None:

@@ -107,12 +107,31 @@ def emit(args, payload, text):
     """
     import json
 
-    out = json.dumps(payload, indent=2, allow_nan=False) if getattr(args, "json", False) \
-        else text
+    try:
+        out = json.dumps(payload, indent=2, allow_nan=False) if getattr(args, "json", False) \
+            else text
+    except ValueError:  # inf/nan are not JSON: a numerical failure, never invalid output
+        raise FloatingPointError(f"the result {_non_finite(payload)} is not a finite "
+                                 "number") from None
     try:
         print(out, flush=True)
     except BrokenPipeError:
         _silence_stdout()
+
+
+def _non_finite(value, where="result"):
+    """The JSON path and value of the first inf/nan in ``value``, e.g. ``'health.lower' (inf)``."""
+    import math
+
+    items = (value.items() if isinstance(value, dict) else
+             enumerate(value) if isinstance(value, (list, tuple)) else ())
+    for key, item in items:
+        found = _non_finite(item, f"{where}.{key}" if where != "result" else str(key))
+        if found:
+            return found
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{where!r} ({value})"
+    return None
 
 
 def _protect_negative_numbers(argv):

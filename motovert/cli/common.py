@@ -16,7 +16,7 @@ import math
 import os
 from pathlib import Path
 
-from motovert._defaults import BUILTIN_MODELS, MODEL_FILE_SUFFIXES
+from motovert._defaults import BUILTIN_MODELS, EXPOSURE_RANGE_S, MODEL_FILE_SUFFIXES
 
 __all__ = ["MODELS", "add_model_options", "add_json", "add_out", "add_frequency_options",
            "add_comfort_options",
@@ -137,9 +137,10 @@ def add_comfort_options(parser, exposure=True):
                              "default: the rider acc_r on a rider model, else acc_s)")
     if exposure:
         parser.add_argument("--exposure", default=3600.0, metavar="SECONDS",
-                            type=number("daily exposure duration", "s", low=0, low_open=True),
+                            type=number("daily exposure duration", "s", low=EXPOSURE_RANGE_S[0],
+                                         high=EXPOSURE_RANGE_S[1]),
                             help="daily exposure for the estimated VDV and the health "
-                                 "guidance [s] (default 3600)")
+                                 "guidance [s] (default 3600; accepted 1 to 86400, a day)")
 
 
 def add_out(parser, what="the figure", suffixes="FILE.png"):

@@ -37,25 +37,58 @@ from typing import ClassVar
 
 import numpy as np
 
-from motovert._validate import check_positive, check_real
+from motovert._validate import check_nonnegative, check_positive, check_real
 from motovert.errors import InputError
 
 TWO_PI = 2.0 * math.pi
 
 
 # --------------------------------------------------------------------------- helpers
+#: Largest magnitude [m] of a profile's heights, lengths and positions: a road of
+#: 1000 km.  Beyond it (1e308 m) the phases 2 pi x / L and the squares of the response
+#: overflow double precision instead of giving a result.
+ROAD_EXTENT_M = 1e6
+
+#: Shortest feature length, rise or wavelength [m] (a micrometre): the spatial
+#: frequency 1/L of a shorter one overflows double precision towards L = 0, and its
+#: temporal content V / L needs more time steps than any run can hold.
+MIN_ROAD_LENGTH_M = 1e-6
+
+
+def _on_road(value, name, unit, label, low=f"{-ROAD_EXTENT_M:g}"):
+    """``value`` if it is not a distance [m] or its magnitude is at most ROAD_EXTENT_M."""
+    if unit == "m" and abs(value) > ROAD_EXTENT_M:
+        raise InputError(f"{label} {name} must be between {low} and {ROAD_EXTENT_M:g} [m], "
+                         f"got {value:g}")
+    return value
+
+
 def real_value(value, name, unit, label):
     """A finite real profile parameter (:func:`~motovert._validate.check_real`,
-    InputError).
+    InputError); a distance [m] lies within +-ROAD_EXTENT_M.
     """
-    return check_real(value, name, unit, label=label, error=InputError)
+    return _on_road(check_real(value, name, unit, label=label, error=InputError), name, unit,
+                    label)
 
 
 def positive_value(value, name, unit, label):
     """A finite profile parameter > 0 (:func:`~motovert._validate.check_positive`,
-    InputError).
+    InputError); a distance [m] is at most ROAD_EXTENT_M.
     """
-    return check_positive(value, name, unit, label=label, error=InputError)
+    return _on_road(check_positive(value, name, unit, label=label, error=InputError), name,
+                    unit, label, low="0 (excluded)")
+
+
+def length_value(value, name, label, *, allow_zero=False):
+    """A feature length [m] from MIN_ROAD_LENGTH_M to ROAD_EXTENT_M (or 0 if ``allow_zero``,
+    e.g. the rise of a sharp step)."""
+    check = check_nonnegative if allow_zero else check_positive
+    value = check(value, name, "m", label=label, error=InputError)
+    if not (MIN_ROAD_LENGTH_M <= value <= ROAD_EXTENT_M or allow_zero and value == 0):
+        zero = "0 or " if allow_zero else ""
+        raise InputError(f"{label} {name} must be {zero}between {MIN_ROAD_LENGTH_M:g} and "
+                         f"{ROAD_EXTENT_M:g} [m], got {value:g}")
+    return value
 
 
 def nonzero_value(value, name, unit, label, hint):

@@ -16,12 +16,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from motovert._validate import check_nonnegative
-from motovert.errors import InputError
 from motovert.excitation.profile import (
     TWO_PI,
     Profile,
     as_distances,
+    length_value,
     nonzero_value,
     positive_value,
     real_value,
@@ -84,9 +83,8 @@ class Step(Profile):
             self,
             h=nonzero_value(height, "h", "m", "step height", "negative for a step down"),
             x0=real_value(x0, "x0", "m", "step start"),
-            rise_length=check_nonnegative(
-                rise_length, "L_r", "m", label="step rise length", error=InputError
-            ),
+            rise_length=length_value(rise_length, "L_r", "step rise length",
+                                     allow_zero=True),
         )
 
     @property
@@ -136,7 +134,7 @@ class _Feature(Profile):
 
     def __init__(self, height, length, x0=0.0):
         set_fields(self, h=nonzero_value(height, "h", "m", f"{self.kind} height", self._hint),
-             length=positive_value(length, "L", "m", f"{self.kind} length"),
+             length=length_value(length, "L", f"{self.kind} length"),
              x0=real_value(x0, "x0", "m", f"{self.kind} start"))
 
     @property
@@ -194,7 +192,7 @@ class Ramp(_Feature):
     def from_slope(cls, slope_value, length, x0=0.0):
         """A ramp of slope ``slope_value`` [-] (nonzero) over ``length`` [m] from ``x0`` [m]."""
         grade = nonzero_value(slope_value, "slope_value", "-", "ramp slope", "negative downhill")
-        length = positive_value(length, "L", "m", "ramp length")
+        length = length_value(length, "L", "ramp length")
         return cls(grade * length, length, x0)
 
     @property
@@ -303,7 +301,7 @@ class Sine(Profile):
         set_fields(
             self,
             amplitude=positive_value(self.amplitude, "A", "m", "sine amplitude"),
-            wavelength=positive_value(self.wavelength, "lambda", "m", "sine wavelength"),
+            wavelength=length_value(self.wavelength, "lambda", "sine wavelength"),
             phase=real_value(self.phase, "phi", "rad", "sine phase"),
             x0=real_value(self.x0, "x0", "m", "sine start"),
         )
@@ -385,13 +383,11 @@ class Sweep(Profile):
         set_fields(
             self,
             amplitude=positive_value(self.amplitude, "A", "m", "sweep amplitude"),
-            wavelength_start=positive_value(
-                self.wavelength_start, "lambda_start", "m", "sweep start wavelength"
-            ),
-            wavelength_end=positive_value(
-                self.wavelength_end, "lambda_end", "m", "sweep end wavelength"
-            ),
-            length=positive_value(self.length, "L", "m", "sweep length"),
+            wavelength_start=length_value(self.wavelength_start, "lambda_start",
+                                          "sweep start wavelength"),
+            wavelength_end=length_value(self.wavelength_end, "lambda_end",
+                                        "sweep end wavelength"),
+            length=length_value(self.length, "L", "sweep length"),
             x0=real_value(self.x0, "x0", "m", "sweep start"),
         )
 

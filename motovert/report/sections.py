@@ -51,6 +51,7 @@ class Context:
     summary: list = field(default_factory=list)
 
     def __post_init__(self):
+        from motovert._iso2631_verdicts import check_exposure
         from motovert._validate import check_choice, check_positive, check_speed
         from motovert.errors import InputError
         from motovert.road import road_class
@@ -62,8 +63,7 @@ class Context:
         self.bump_length = check_positive(self.bump_length, "L", "m", label="bump length",
                                           error=InputError)
         self.road_classes = tuple(road_class(c).name for c in self.road_classes)
-        self.exposure_s = check_positive(self.exposure_s, "exposure", "s",
-                                         label="daily exposure duration", error=InputError)
+        self.exposure_s = check_exposure(self.exposure_s)
         if self.comfort_output is not None:
             from motovert.comfort import check_comfort_output
 

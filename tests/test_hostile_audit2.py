@@ -1,0 +1,102 @@
+"""Hostile-input audit, round 2: inputs that round 1 (tests/test_hostile_*.py) let through.
+
+Each case is a value that used to end in an internal error, a generic "failed
+numerically" line or a result holding inf; now it is bad input, refused in one line that
+names the culprit, its unit and the valid range.
+"""
+
+import json
+import math
+
+import pytest
+
+from motovert.cli import main
+from motovert.errors import InputError
+
+
+def _one_line(capsys, argv, status=2):
+    """Run the command in-process: its status, nothing on stdout, one stderr line."""
+    code = main(argv)
+    out, err = capsys.readouterr()
+    assert code == status, err
+    assert out == "" and len(err.splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+# ------------------------------------------------------------------ daily exposure range
+
+
+@pytest.mark.parametrize(("value", "fragment"), [
+    ("1e-308", "daily exposure duration must be >= 1 [s], got 1e-308"),  # was inf in --json
+    ("0.5", "daily exposure duration must be >= 1 [s], got 0.5"),
+    ("86401", "daily exposure duration must be <= 86400 [s], got 86401.0"),
+])
+def test_cli_exposure_outside_a_day_is_refused(capsys, value, fragment):
+    for command in (["ride"], ["ride", "--json"], ["report", "--model", "quarter_car"]):
+        assert fragment in _one_line(capsys, command + ["--exposure", value])
+
+
+def test_library_exposure_outside_a_day_is_refused():
+    from motovert.comfort import estimated_vdv, health_guidance
+
+    # eq. (B.1): the zone scales with sqrt(8 h / T), which overflowed for T = 1e-308 s
+    for call in (lambda: health_guidance(1.0, 1e-308), lambda: estimated_vdv(1.0, 9e4)):
+        with pytest.raises(InputError, match=r"daily exposure duration exposure must be "
+                                             r"between 1 and 86400 \[s\]"):
+            call()
+    assert health_guidance(1.0, 86400.0)["within_figure"]  # a whole day is still accepted
+
+
+def test_a_non_finite_json_value_is_a_numerical_error_not_an_internal_one(capsys, monkeypatch):
+    import motovert.cli.modes as modes
+    from motovert.cli import emit
+
+    monkeypatch.setattr(modes, "run", lambda args: emit(args, {"a": {"b": [1.0, math.inf]}},
+                                                        "text"))
+    err = _one_line(capsys, ["modes", "--json"], status=1)
+    assert "the result 'a.b.1' (inf) is not a finite number" in err
+    assert "internal error" not in err
+
+
+# --------------------------------------------------------------- road features on a scale
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    (["--road", "bump", "--height", "1e300"],
+     "bump height h must be between -1e+06 and 1e+06 [m], got 1e+300"),
+    (["--road", "bump", "--length", "1e-308"],
+     "bump length L must be between 1e-06 and 1e+06 [m], got 1e-308"),
+    (["--road", "bump", "--length", "1e308"],
+     "bump length L must be between 1e-06 and 1e+06 [m], got 1e+308"),
+    (["--road", "bump", "--x0", "1e308"],
+     "bump start x0 must be between -1e+06 and 1e+06 [m], got 1e+308"),
+    (["--road", "sweep", "--wavelength-start", "1e-308"],
+     "sweep start wavelength lambda_start must be between 1e-06 and 1e+06 [m]"),
+    (["--road", "step", "--length", "1e-308"],
+     "step rise length L_r must be 0 or between 1e-06 and 1e+06 [m], got 1e-308"),
+    (["--road", "sine", "--height", "1e7"],
+     "sine amplitude A must be between 0 (excluded) and 1e+06 [m], got 1e+07"),
+])
+def test_road_features_beyond_double_precision_are_bad_input(capsys, argv, fragment):
+    err = _one_line(capsys, ["simulate"] + argv + ["--json"])
+    assert fragment in err and "failed numerically" not in err
+
+
+def test_profiles_check_their_scale_in_the_library():
+    from motovert.profiles import CosineBump, Step
+
+    with pytest.raises(InputError, match=r"bump length L must be between 1e-06 and 1e\+06"):
+        CosineBump(0.03, 1e-9)
+    assert Step(0.05, rise_length=0.0).rise_length == 0.0  # a sharp step stays allowed
+    assert CosineBump(1e6, 1e6, x0=-1e6).h == 1e6  # the limits themselves are accepted
+
+
+# ------------------------------------------------------------ a speed too slow for a Bode
+
+
+def test_bode_refuses_a_speed_whose_wheelbase_phase_is_not_resolved(capsys):
+    err = _one_line(capsys, ["bode", "--speed", "1e-308", "--json"])
+    assert "forward speed V must be >= 8.8e-10 [m/s] on this frequency grid (up to 100 Hz), " \
+           "got 1e-308" in err
+    assert main(["bode", "--speed", "1e-6", "--json"]) == 0  # slow, but resolved
+    json.loads(capsys.readouterr().out)
