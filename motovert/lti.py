@@ -188,7 +188,8 @@ def pade_order_for(tau, omega_max, minimum=6):
         If more than :data:`MAX_PADE_ORDER` would be needed (a long delay at low speed):
         use the exact delay of the frequency-domain methods instead.
     """
-    need = float(omega_max * tau)
+    with np.errstate(over="ignore"):  # tau = L / 1e-308 m/s: an infinite order, refused
+        need = float(np.float64(omega_max) * tau)
     # the order as a float first: a delay of 1e300 s would otherwise print 300 digits
     order = max(int(minimum), int(np.ceil(need)) + 1) if need < 1e6 else need + 1
     if order > MAX_PADE_ORDER:

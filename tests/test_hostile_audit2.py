@@ -100,3 +100,27 @@ def test_bode_refuses_a_speed_whose_wheelbase_phase_is_not_resolved(capsys):
            "got 1e-308" in err
     assert main(["bode", "--speed", "1e-6", "--json"]) == 0  # slow, but resolved
     json.loads(capsys.readouterr().out)
+
+
+# ------------------------------------------------- speeds that overflow the Pade state space
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    (["sensitivity", "--speed", "1e-308"],
+     "the wheelbase delay tau = 1.4e+308 s is too long for a Pade state space"),
+    (["tune", "--speed", "1e-308"],
+     "the wheelbase delay tau = 1.4e+308 s is too long for a Pade state space"),
+    (["sensitivity", "--speed", "1e308"],
+     "the random-road response overflows double precision: speed V = 1e+308 m/s"),
+])
+def test_gradient_paths_name_the_speed_that_overflows(capsys, argv, fragment):
+    err = _one_line(capsys, argv + ["--json"])
+    assert fragment in err and "failed numerically" not in err
+
+
+def test_pade_order_for_an_overflowing_delay_is_refused():
+    from motovert.lti import pade_order_for
+
+    with pytest.raises(InputError, match=r"needs order inf > 40"):
+        pade_order_for(1.4e308, 100.0)
+    assert pade_order_for(0.1, 100.0) == 11  # omega tau = 10 (exact in binary): ceil + 1

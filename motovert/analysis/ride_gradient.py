@@ -38,6 +38,7 @@ from motovert import road as iso8608
 from motovert._validate import check_positive
 from motovert.analysis import dual
 from motovert.analysis.derivatives import check_equilibrium_reference, model_derivatives
+from motovert.analysis.ride_spectral import overflow_guard
 from motovert.comfort import comfort_point_of, weighting_realisation
 from motovert.errors import InputError, UnstableSystemError
 from motovert.lti import pade_delay, pade_order_for
@@ -185,7 +186,11 @@ class RideGradient:
         -------
         RideMetrics
         """
-        wrt = list(wrt)
+        # a speed far outside a road's (1e308 m/s) overflows the Pade blocks: bad input
+        with overflow_guard(self.speed, self.gd_n0, 2.0, None, None):
+            return self._evaluate(values, list(wrt))
+
+    def _evaluate(self, values, wrt):
         md = model_derivatives(self.model, values, self.outputs, wrt)
 
         def d(key):
