@@ -124,3 +124,20 @@ def test_pade_order_for_an_overflowing_delay_is_refused():
     with pytest.raises(InputError, match=r"needs order inf > 40"):
         pade_order_for(1.4e308, 100.0)
     assert pade_order_for(0.1, 100.0) == 11  # omega tau = 10 (exact in binary): ceil + 1
+
+
+# --------------------------------------------------------- a local cluster that eats memory
+
+
+def test_study_refuses_more_worker_processes_than_memory(capsys, monkeypatch):
+    import motovert.cli.study as study
+
+    def no_cluster(self):
+        raise AssertionError("a cluster was started before the workers were checked")
+
+    monkeypatch.setattr(study._client, "__enter__", no_cluster)
+    err = _one_line(capsys, ["study", "--samples", "5", "--vary", "k_sf=uniform:1e4:3e4",
+                             "--workers", "100000", "--json"])
+    # 100000 processes x 150 MiB each: it used to start them and hang the machine
+    assert "a local Dask cluster of 100000 worker processes needs about 1.5e+07 MiB of " \
+           "memory, more than --max-memory 2048 MiB; use fewer --workers" in err

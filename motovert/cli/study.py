@@ -1,5 +1,7 @@
 """``motovert study``: Monte Carlo / design-of-experiments study over parameter distributions."""
 
+import os
+
 from motovert._defaults import DEFAULT_SPEED_M_S
 from motovert.cli.common import (
     add_json,
@@ -21,6 +23,9 @@ __all__ = ["register", "SECONDS_PER_SAMPLE", "BYTES_PER_METRIC"]
 SECONDS_PER_SAMPLE = {"modes": 2e-4, "ride": 2e-2}
 #: Memory [B] per sample of the stored results: ~20 metrics and inputs of 8 bytes.
 BYTES_PER_METRIC = 8.0 * 24
+#: Memory [B] of one --workers process: ~100 MiB measured for Python with numpy, scipy,
+#: sympy, distributed and a built model, plus its compiled functions and Dask buffers.
+BYTES_PER_WORKER = 150.0 * 2**20
 
 
 def register(sub):
@@ -114,6 +119,10 @@ def run(args):
                  nbytes=n * BYTES_PER_METRIC, seconds=seconds,
                  advice="use fewer --samples (the time, not the memory, of a local run "
                         "shrinks with --workers or --scheduler)")
+    if args.workers:  # each is a process of its own: 100000 of them ate the machine
+        check_budget(args, f"a local Dask cluster of {args.workers} worker processes",
+                     nbytes=args.workers * BYTES_PER_WORKER,
+                     advice=f"use fewer --workers (this machine has {os.cpu_count()} CPUs)")
 
     from motovert.models import get_model
     from motovert.study import run_study
