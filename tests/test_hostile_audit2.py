@@ -141,3 +141,44 @@ def test_study_refuses_more_worker_processes_than_memory(capsys, monkeypatch):
     # 100000 processes x 150 MiB each: it used to start them and hang the machine
     assert "a local Dask cluster of 100000 worker processes needs about 1.5e+07 MiB of " \
            "memory, more than --max-memory 2048 MiB; use fewer --workers" in err
+
+
+# ------------------------------------------------- the culprit of a set too extreme for floats
+
+GRAPH = '''name = "qc"
+ground = "Q"
+nodes = ["S", "U", "P"]
+body = "M_s"
+edges = [
+  {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
+  {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
+  {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = "z_u"},
+  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s",
+   preload = "F_s"},
+  {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", preload = "F_t"},
+  {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "WEIGHT"},
+  {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
+]
+[sets.base]
+m_s = MASS
+m_u = 22.0
+k_s = 24000.0
+c_s = 1800.0
+k_t = 190000.0
+'''
+
+
+@pytest.mark.parametrize(("head", "weight", "mass", "fragment", "wrong"), [
+    # g = 1e308 used to be blamed on "m_s = 155 [kg] ..., 1 times the default 155"
+    ("g = 1e308\n", "-m_s*g", "155.0", "the most extreme value is g = 1e+308", "m_s = 155"),
+    ("", "-m_s*g*1e308*1e308", "155.0",
+     "every parameter is within 3 decades of its default and 30 of 1 in SI units, so an "
+     "expression of the model", "m_s = 155"),
+    ("", "-m_s*g", "1e308", "the most extreme value is m_s = 1e+308 [kg]", "times the default"),
+])
+def test_an_extreme_graph_file_names_the_real_culprit(tmp_path, capsys, head, weight, mass,
+                                                       fragment, wrong):
+    path = tmp_path / "qc.toml"
+    path.write_text(head + GRAPH.replace("WEIGHT", weight).replace("MASS", mass))
+    err = _one_line(capsys, ["modes", "--model", str(path), "--json"])
+    assert "too extreme for double precision" in err and fragment in err and wrong not in err

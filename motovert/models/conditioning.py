@@ -277,6 +277,15 @@ def _first_bad(mask):
     return tuple(int(i) for i in np.unravel_index(int(np.argmax(mask)), mask.shape))
 
 
+#: Decades from its default beyond which a parameter is named as the likely culprit; a set
+#: whose parameters all lie nearer (e.g. the defaults themselves with g = 1e308) is extreme
+#: through an expression of the model, and naming ``m_s = 155`` would mislead.
+CULPRIT_DECADES = 3
+#: Decades from 1 (in SI units) of a value no vehicle has (1e30 kg, 1e-30 N/m): named even
+#: when it is its own default (a graph file's only set).
+ABSURD_DECADES = 30
+
+
 def most_extreme_parameter(values, reference, schema=None):
     """``"; the most extreme value is k_sf = 1e+300 [N/m] (...), 5e+295 times the default
     20000"`` for the parameter farthest in decades from ``reference``, or ``""``."""
@@ -297,12 +306,35 @@ def _culprit(values, reference, schema, index):
             best, best_key, best_value = decades, key, v
     if best_key is None:
         return ""
-    spec = schema.get(best_key) if schema is not None else None
-    unit = f" [{spec.unit}]" if spec is not None else ""
-    meaning = f" ({spec.description})" if spec is not None else ""
-    return (f"; the most extreme value is {best_key} = {best_value:.6g}{unit}{meaning}, "
+    if best < CULPRIT_DECADES:  # near the defaults (or the defaults themselves)
+        return _absurd_in_si(values, schema, index)
+    return (f"; the most extreme value is {_named(best_key, best_value, schema)}, "
             f"{best_value / reference[best_key]:.3g} times the default "
             f"{reference[best_key]:.6g}")
+
+
+def _named(key, value, schema):
+    spec = schema.get(key) if schema is not None else None
+    unit = f" [{spec.unit}]" if spec is not None else ""
+    meaning = f" ({spec.description})" if spec is not None else ""
+    return f"{key} = {value:.6g}{unit}{meaning}"
+
+
+def _absurd_in_si(values, schema, index):
+    """The parameter farthest from 1 in SI if beyond ABSURD_DECADES (a default set that is
+    itself extreme), else the model's expressions: a parameter near its default is no
+    culprit (g = 1e308 made ``m_s = 155`` the "most extreme value")."""
+    far, key, far_value = -1.0, None, None
+    for k, value in values.items():
+        arr = np.asarray(value, dtype=float)
+        v = abs(float(arr[index] if arr.ndim else arr))
+        if v > 0 and math.isfinite(v) and abs(math.log10(v)) > far:
+            far, key, far_value = abs(math.log10(v)), k, float(arr[index] if arr.ndim else arr)
+    if key is not None and far > ABSURD_DECADES:
+        return f"; the most extreme value is {_named(key, far_value, schema)}"
+    return (f"; every parameter is within {CULPRIT_DECADES} decades of its default and "
+            f"{ABSURD_DECADES} of 1 in SI units, so an expression of the model (g, a force "
+            "driver's value, a preload) makes it extreme")
 
 
 def check_well_posed(numeric, *, what="the parameter set", values=None, reference=None,
