@@ -153,8 +153,8 @@ edges = [
   {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
   {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
   {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = "z_u"},
-  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s",
-   preload = "F_s"},
+  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s", \
+preload = "F_s"},
   {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", preload = "F_t"},
   {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "WEIGHT"},
   {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
