@@ -182,3 +182,17 @@ def test_an_extreme_graph_file_names_the_real_culprit(tmp_path, capsys, head, we
     path.write_text(head + GRAPH.replace("WEIGHT", weight).replace("MASS", mass))
     err = _one_line(capsys, ["modes", "--model", str(path), "--json"])
     assert "too extreme for double precision" in err and fragment in err and wrong not in err
+
+
+# ------------------------------------------------------------ a report folder that loops
+
+
+def test_report_into_a_symlink_loop_is_bad_input(tmp_path, capsys, monkeypatch):
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    monkeypatch.chdir(tmp_path)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    for out in ("a", "a/sub"):  # was: internal error: RuntimeError: Symlink loop
+        err = _one_line(capsys, ["report", "--model", "quarter_car", "--out", out, "--json"])
+        assert f"cannot write the report folder '{out}': " in err and "internal" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing left behind

@@ -66,6 +66,16 @@ def _foreign(out_dir, names):
     return found
 
 
+def _resolved_parent(out_dir):
+    """The real folder ``out_dir`` goes in; a loop of symbolic links is bad input."""
+    try:
+        return out_dir.resolve().parent
+    except (OSError, RuntimeError) as exc:  # RuntimeError: a loop, Python < 3.13
+        reason = getattr(exc, "strerror", None) or "a loop of symbolic links"
+        raise InputError(f"cannot write the report folder {str(out_dir)!r}: {reason}") \
+            from None
+
+
 def check_target(out_dir, force, names=("report.html", "report.json")):
     """Refuse, before any work, a target that is a file, unwritable or someone else's folder.
 
@@ -73,7 +83,7 @@ def check_target(out_dir, force, names=("report.html", "report.json")):
     not write (or that was changed since) is never replaced, even with ``force``.
     """
     out_dir = Path(out_dir)
-    parent = out_dir.resolve().parent
+    parent = _resolved_parent(out_dir)
     existing = next((p for p in [parent, *parent.parents] if p.exists()), None)
     if existing is None or not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
         raise InputError(f"cannot write the report folder {str(out_dir)!r}: "
@@ -136,7 +146,7 @@ def write_outputs(out_dir, files, *, force=False):
     """
     out_dir = Path(out_dir)
     check_target(out_dir, force, names=tuple(files))
-    parent = out_dir.resolve().parent
+    parent = _resolved_parent(out_dir)
     try:
         parent.mkdir(parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
