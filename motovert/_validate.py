@@ -36,7 +36,11 @@ def check_real(value, name, unit, *, label="", error=ParameterError):
     who = _describe(name, label)
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise error(f"{who} must be a real number [{unit}], got {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int of 400 digits (not printed: str() of it may refuse)
+        raise error(f"{who} must be finite [{unit}], got a {type(value).__name__} beyond "
+                    "the float range (1.8e308)") from None
     if not math.isfinite(value):
         raise error(f"{who} must be finite [{unit}], got {value}")
     return value

@@ -196,3 +196,59 @@ def test_report_into_a_symlink_loop_is_bad_input(tmp_path, capsys, monkeypatch):
         err = _one_line(capsys, ["report", "--model", "quarter_car", "--out", out, "--json"])
         assert f"cannot write the report folder '{out}': " in err and "internal" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing left behind
+
+
+# ------------------------------------------------------------- hostile Python API arguments
+
+
+def test_an_integer_beyond_the_float_range_is_a_parameter_error():
+    from motovert.errors import ParameterError
+    from motovert.modal import modal_analysis
+    from motovert.models import get_model
+
+    bike = get_model("motorcycle")
+    values = bike.params("sport").to_dict()
+    for huge in (10**400, 10**100000):  # was OverflowError from float(); str() may refuse it
+        with pytest.raises(ParameterError, match=r"front suspension stiffness k_sf must be "
+                                                 r"finite \[N/m\], got a int beyond the float"):
+            modal_analysis(bike, {**values, "k_sf": huge})
+
+
+def test_ride_static_loads_must_be_a_mapping_of_known_keys():
+    from motovert.ride import ride_response
+
+    with pytest.raises(InputError, match=r"static_loads must map tyre-force outputs"):
+        ride_response("quarter_car", static_loads=[1.0])  # was AttributeError: no .get
+    # a misspelt key was ignored silently and the load taken from the equilibrium
+    with pytest.raises(InputError, match=r"unknown static_loads key\(s\) frnt; valid: "):
+        ride_response("motorcycle", static_loads={"frnt": 1000.0})
+
+
+def test_simulate_forces_must_be_a_mapping():
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    with pytest.raises(InputError, match=r"forces must map force inputs \(force_front, "
+                                         r"force_rear\) to callables f\(t\) \[N\], got int 5"):
+        simulate("motorcycle", road=CosineBump(0.03, 0.5), speed=20.0, duration=0.1,
+                 forces=5)  # was TypeError: 'int' object is not iterable
+
+
+def test_nonlinear_max_step_that_never_ends_is_refused_up_front():
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate_nonlinear
+
+    # 1e-300 s steps over 1 s: the integrator ran for ever
+    with pytest.raises(InputError, match=r"largest integration step max_step must be >= "
+                                         r"5e-08 \[s\] over T = 1 s \(at most 20000000 steps\), "
+                                         r"got 1e-300"):
+        simulate_nonlinear("quarter_car", road=CosineBump(0.03, 0.5), speed=20.0, duration=1.0,
+                           max_step=1e-300)
+
+
+def test_cli_nonlinear_tiny_dt_is_estimated_by_its_steps(capsys):
+    # max_step = dt: 2e6 steps at ~5e-4 s each; it was estimated at 22 s and ran for minutes
+    err = _one_line(capsys, ["simulate", "--road", "bump", "--nonlinear", "--dt", "1e-6",
+                             "--json"])
+    assert "a nonlinear simulation of 2 s at dt = 1e-06 s (2e+06 samples) would take about " \
+           "1.02e+03 s, more than --max-time 600 s" in err

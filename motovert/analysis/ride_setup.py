@@ -7,6 +7,7 @@ dynamic tyre-load ratios, lift-off probabilities and the ISO 2631-1 verdict.
 """
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,6 +90,15 @@ def wheel_key(name):
 def _static_tire_loads(plant, tyres, static_loads):
     """Static tyre load [N] per tyre-force output (model: from its static equilibrium)."""
     if static_loads is not None:
+        if not isinstance(static_loads, Mapping):
+            raise InputError(f"static_loads must map tyre-force outputs ({', '.join(tyres)}) "
+                             f"or wheels to loads [N], got {type(static_loads).__name__} "
+                             f"{static_loads!r:.60}")
+        known = set(tyres) | {wheel_key(o) for o in tyres}
+        unknown = sorted(str(k) for k in static_loads if k not in known)
+        if unknown:  # a misspelt key was ignored: the load came from the equilibrium
+            raise InputError(f"unknown static_loads key(s) {', '.join(unknown)}; valid: "
+                             f"{', '.join(sorted(known))}")
         loads = {}
         for o in tyres:
             value = static_loads.get(o, static_loads.get(wheel_key(o)))

@@ -14,7 +14,8 @@ from motovert.cli.common import (
 )
 
 __all__ = ["register", "ROADS", "DEFAULTS", "USES", "OUT_TYPES", "BYTES_PER_SAMPLE",
-           "SECONDS_PER_SAMPLE", "NONLINEAR_SECONDS_PER_SECOND", "LIFT_OFF_LINES"]
+           "SECONDS_PER_SAMPLE", "NONLINEAR_SECONDS_PER_SECOND",
+           "NONLINEAR_SECONDS_PER_STEP", "LIFT_OFF_LINES"]
 
 #: Road kinds of ``--road``.
 ROADS = ("bump", "step", "ramp", "sine", "sweep", "iso", "file")
@@ -41,6 +42,11 @@ OUT_TYPES = ("png", "pdf", "svg", "csv")
 #: ~450 B), time [s] per sample of the linear path and per simulated second of the
 #: nonlinear one (adaptive steps; measured 1-2 s on a loaded 2-core machine).
 BYTES_PER_SAMPLE, SECONDS_PER_SAMPLE, NONLINEAR_SECONDS_PER_SECOND = 600.0, 1e-5, 1.0
+#: Time [s] per step of the nonlinear integrator, which steps at most dt (its max_step):
+#: measured 7e-4 s on a loaded 2-core machine (2e4 steps in 15 s), so a small --dt is
+#: estimated by its steps, not its simulated seconds (--dt 1e-6 was estimated at 22 s and
+#: ran for many minutes).
+NONLINEAR_SECONDS_PER_STEP = 5e-4
 
 #: Lift-off intervals printed one by one; more become a summary (all are in --json).
 LIFT_OFF_LINES = 6
@@ -67,7 +73,8 @@ def register(sub):
                     "run: a run estimated to need more than --max-memory or --max-time "
                     f"(about {BYTES_PER_SAMPLE:g} B and {SECONDS_PER_SAMPLE:g} s per time "
                     f"sample, and {NONLINEAR_SECONDS_PER_SECOND:g} s per simulated second "
-                    "with --nonlinear).")
+                    f"or {NONLINEAR_SECONDS_PER_STEP:g} s per time step, the larger, with "
+                    "--nonlinear).")
     add_model_options(p)
     p.add_argument("--road", required=True, choices=ROADS, help=_ROAD_HELP)
     p.add_argument("--height", type=number("feature height H", "m"), default=None,
@@ -208,7 +215,8 @@ def run(args):
                          f"duration T = {args.duration:g} s")
     samples = args.duration / args.dt + 1
     seconds = samples * SECONDS_PER_SAMPLE + (
-        args.duration * NONLINEAR_SECONDS_PER_SECOND if args.nonlinear else 0.0)
+        max(args.duration * NONLINEAR_SECONDS_PER_SECOND, samples * NONLINEAR_SECONDS_PER_STEP)
+        if args.nonlinear else 0.0)
     check_budget(args, f"a {'nonlinear' if args.nonlinear else 'linear'} simulation of "
                  f"{args.duration:g} s at dt = {args.dt:g} s ({samples:.3g} samples)",
                  nbytes=samples * BYTES_PER_SAMPLE, seconds=seconds,

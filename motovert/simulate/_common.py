@@ -1,6 +1,7 @@
 """What the linear and the nonlinear simulation share: time grid, checks, inputs, statics."""
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -218,6 +219,9 @@ def _initial(x0, model):
 def _forces(forces, model, t):
     """Force inputs: dict name -> callable(t) [N]; returns (callables, samples (nf, N))."""
     names = model.force_inputs
+    if forces is not None and not isinstance(forces, Mapping):
+        raise InputError(f"forces must map force inputs ({', '.join(names) or 'none'}) to "
+                         f"callables f(t) [N], got {type(forces).__name__} {forces!r:.60}")
     forces = {} if forces is None else dict(forces)
     unknown = [k for k in forces if k not in names]
     if unknown:

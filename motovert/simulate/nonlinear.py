@@ -32,7 +32,13 @@ from motovert._validate import check_choice, check_positive
 from motovert.errors import ConvergenceError, InputError
 from motovert.graph import LineForce, LineSpringDamper, formulate
 from motovert.graph.linear import lambdify_array
-from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
+from motovert.simulate._common import (
+    MAX_SAMPLES,
+    build_result,
+    prepare,
+    static_offsets,
+    tyre_edges,
+)
 from motovert.simulate._events import integrate_events
 from motovert.simulate._hardware import CornerForces, contact_intervals
 from motovert.simulate._integrate import FAST_METHODS, integrate
@@ -227,6 +233,16 @@ def _equilibrium(sys, pv, r0, loads_at, K):
                            "is the road height at t = 0 too large for the tyres?")
 
 
+def _check_step_count(duration, max_step):
+    """Refuse a ``max_step`` that forces more steps than a time grid may hold (1e-300 s
+    integrated for ever)."""
+    duration = check_positive(duration, "T", "s", label="simulation duration", error=InputError)
+    if duration / max_step > MAX_SAMPLES:
+        raise InputError(f"largest integration step max_step must be >= "
+                         f"{duration / MAX_SAMPLES:.3g} [s] over T = {duration:g} s (at most "
+                         f"{MAX_SAMPLES} steps), got {max_step:g}")
+
+
 def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0=None,
                        forces=None, absolute=False, unilateral=True, method="RK45",
                        rtol=1e-6, atol=1e-9, max_step=None, road_eval="auto",
@@ -303,6 +319,7 @@ def simulate_nonlinear(model, params=None, *, road, speed, duration, dt=1e-3, x0
     if max_step is not None:
         max_step = check_positive(max_step, "max_step", "s", label="largest integration step",
                                   error=InputError)
+        _check_step_count(duration, max_step)
     s = prepare(model, params, road, speed, duration, dt, x0, forces, check_dt,
                 refine=refine, max_memory=max_memory, max_step=max_step)
     max_step = s.dt if s.max_step is None else s.max_step
