@@ -252,3 +252,13 @@ def test_cli_nonlinear_tiny_dt_is_estimated_by_its_steps(capsys):
                              "--json"])
     assert "a nonlinear simulation of 2 s at dt = 1e-06 s (2e+06 samples) would take about " \
            "1.02e+03 s, more than --max-time 600 s" in err
+
+
+@pytest.mark.parametrize("name", ["a\\nb\\u001b[31m", "x" * 201])
+def test_a_graph_file_name_that_would_rewrite_the_terminal_is_refused(tmp_path, capsys, name):
+    path = tmp_path / "qc.toml"
+    path.write_text(GRAPH.replace("WEIGHT", "-m_s*g").replace("MASS", "155.0")
+                    .replace('name = "qc"', f'name = "{name}"'))
+    err = _one_line(capsys, ["modes", "--model", str(path)])
+    assert "a model name must be printable text of at most 200 characters" in err
+    assert "\x1b" not in err  # shown escaped, never sent to the terminal

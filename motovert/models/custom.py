@@ -213,11 +213,20 @@ def _stem(path):
     return Path(path).stem
 
 
+#: Longest model name [characters]: it heads every table, figure title and message.
+MAX_NAME_CHARS = 200
+
+
 def _check_name(name):
     from motovert.models import MODELS
 
     if not isinstance(name, str) or not name.strip():
         raise GraphError(f"a model name must be a non-empty string, got {name!r}")
+    if not name.isprintable() or len(name) > MAX_NAME_CHARS:
+        # it heads every table and message: a newline or an escape sequence (ESC [31m)
+        # would rewrite the user's terminal
+        raise GraphError(f"a model name must be printable text of at most {MAX_NAME_CHARS} "
+                         f"characters (no newlines or control characters), got {name!r:.80}")
     if name in MODELS:
         raise GraphError(f"model name {name!r} is a built-in model's; choose another")
     return name
