@@ -226,12 +226,12 @@ def overflow_guard(speeds, gds, waviness, band_hz, freq_hz):
             suspects.append(f"waviness w = {waviness:g} (ISO 8608: 2)")
         if vmax > 1e3:
             suspects.append(f"speed V = {vmax:g} m/s")
-        band = ("the custom grid freq_hz" if freq_hz is not None else
-                f"the band {tuple(float(b) for b in band_hz)} Hz" if band_hz is not None
-                else None)  # the state-space paths have no band
         named = [f"V = {vmax:g} m/s", f"Gd(n0) = {gmax:g} m^3", f"w = {waviness:g}"]
+        if freq_hz is not None:
+            named.append("the custom grid freq_hz")
+        elif band_hz is not None:  # the state-space paths have no band
+            named.append(f"the band {tuple(float(b) for b in band_hz)} Hz")
         culprit = (", ".join(suspects) if suspects else
-                   ", ".join(named) + f" or {band}" if band else
                    ", ".join(named[:-1]) + f" or {named[-1]}")
         raise InputError(f"the random-road response overflows double precision: {culprit} "
                          "makes the problem ill-posed") from None

@@ -294,16 +294,13 @@ def most_extreme_parameter(values, reference, schema=None):
 
 def _culprit(values, reference, schema, index):
     """``"k_sf = 1e+300 [N/m] (front suspension stiffness), 1e+295 times ..."`` or ''."""
-    best, best_key, best_value = -1.0, None, None
-    for key, value in values.items():
+    def from_default(key, v):
         ref = reference.get(key)
-        arr = np.asarray(value, dtype=float)
-        v = float(arr[index] if arr.ndim else arr)
-        if ref is None or ref <= 0 or v <= 0 or not math.isfinite(v):
-            continue
-        decades = abs(math.log10(v) - math.log10(ref))
-        if decades > best:
-            best, best_key, best_value = decades, key, v
+        if ref is None or ref <= 0 or v <= 0:
+            return None
+        return abs(math.log10(v) - math.log10(ref))
+
+    best, best_key, best_value = _farthest(values, index, from_default)
     if best_key is None:
         return ""
     if best < CULPRIT_DECADES:  # near the defaults (or the defaults themselves)
@@ -311,6 +308,20 @@ def _culprit(values, reference, schema, index):
     return (f"; the most extreme value is {_named(best_key, best_value, schema)}, "
             f"{best_value / reference[best_key]:.3g} times the default "
             f"{reference[best_key]:.6g}")
+
+
+def _farthest(values, index, decades):
+    """``(decades, key, value)`` of the finite value (at ``index`` of a batch) that
+    ``decades(key, value)`` puts farthest; ``(-1.0, None, None)`` if it skips them all
+    (returns None)."""
+    best = (-1.0, None, None)
+    for key, value in values.items():
+        arr = np.asarray(value, dtype=float)
+        v = float(arr[index] if arr.ndim else arr)
+        d = decades(key, v) if math.isfinite(v) else None
+        if d is not None and d > best[0]:
+            best = (d, key, v)
+    return best
 
 
 def _named(key, value, schema):
@@ -324,12 +335,8 @@ def _absurd_in_si(values, schema, index):
     """The parameter farthest from 1 in SI if beyond ABSURD_DECADES (a default set that is
     itself extreme), else the model's expressions: a parameter near its default is no
     culprit (g = 1e308 made ``m_s = 155`` the "most extreme value")."""
-    far, key, far_value = -1.0, None, None
-    for k, value in values.items():
-        arr = np.asarray(value, dtype=float)
-        v = abs(float(arr[index] if arr.ndim else arr))
-        if v > 0 and math.isfinite(v) and abs(math.log10(v)) > far:
-            far, key, far_value = abs(math.log10(v)), k, float(arr[index] if arr.ndim else arr)
+    far, key, far_value = _farthest(
+        values, index, lambda _, v: abs(math.log10(abs(v))) if v != 0 else None)
     if key is not None and far > ABSURD_DECADES:
         return f"; the most extreme value is {_named(key, far_value, schema)}"
     return (f"; every parameter is within {CULPRIT_DECADES} decades of its default and "
