@@ -41,6 +41,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from motovert._recursion import zpk_cascade
 from motovert._validate import check_frequencies, check_nonnegative, check_uniform_time
 from motovert.errors import InputError
 
@@ -305,12 +306,13 @@ def weighted_rms_psd(freq_hz, acc_psd, weighting="Wk"):
 def weighted_time_history(t, acc, weighting="Wk"):
     """Acceleration time history filtered through an ISO 2631-1 weighting [m/s^2].
 
-    The Annex A transfer function is discretised by the bilinear (Tustin)
-    transform (``scipy.signal.bilinear_zpk`` of its poles and zeros) and run
-    as second-order sections (``scipy.signal.sosfilt``) from rest.  The
-    bilinear transform maps the analogue frequency (fs/pi) tan(pi f/fs) to f:
-    the frequency error is below 1 % for f < fs/18, so sample at least ~20
-    times the highest frequency that matters (Wk is small above 80 Hz).
+    Each section of the Annex A transfer function is discretised by the bilinear
+    (Tustin) transform of its poles and zeros (as ``scipy.signal.bilinear_zpk``) and
+    the sections are run in series from rest (:func:`motovert._recursion.zpk_cascade`,
+    the numbers of ``scipy.signal.sosfilt`` without its import).  The bilinear
+    transform maps the analogue frequency (fs/pi) tan(pi f/fs) to f: the frequency
+    error is below 1 % for f < fs/18, so sample at least ~20 times the highest
+    frequency that matters (Wk is small above 80 Hz).
 
     Parameters
     ----------
@@ -338,14 +340,22 @@ def weighted_time_history(t, acc, weighting="Wk"):
     a = _signal(acc, t.size, "acceleration a", "m/s^2")
     if weighting is None:
         return a.copy()
-    par = _parameters(weighting)
-    zeros = [np.roots(n) for n, _ in _sections(par)]
-    poles = [np.roots(d) for _, d in _sections(par)]
-    gain = par.k * math.prod(n[0] for n, _ in _sections(par))
-    from scipy import signal  # here: importing scipy.signal takes about 2 s
+    return zpk_cascade(_digital_sections(_parameters(weighting), 1.0 / dt), a)
 
-    z, p, k = signal.bilinear_zpk(np.concatenate(zeros), np.concatenate(poles), gain, 1.0 / dt)
-    return signal.sosfilt(signal.zpk2sos(z, p, k), a)
+
+def _digital_sections(par, fs):
+    """The Annex A sections by the bilinear transform at ``fs`` [Hz]: (zeros, poles, gain)
+    in the z plane, a zero at z = -1 for each pole beyond the section's zeros."""
+    sections = []
+    for num, den in _sections(par):
+        zeros, poles = np.roots(num), np.roots(den)
+        gain = num[0] / den[0] * float(np.real(np.prod(2 * fs - zeros) / np.prod(2 * fs - poles)))
+        digital_zeros = np.concatenate([(2 * fs + zeros) / (2 * fs - zeros),
+                                        -np.ones(poles.size - zeros.size)])
+        sections.append((digital_zeros, (2 * fs + poles) / (2 * fs - poles), gain))
+    zeros, poles, gain = sections[0]
+    sections[0] = (zeros, poles, par.k * gain)  # the weighting's own gain, once
+    return sections
 
 
 def weighted_rms_time(t, acc, weighting="Wk", settle_time=0.0):

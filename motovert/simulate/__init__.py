@@ -77,9 +77,9 @@ __all__ = [
 ]
 
 
-#: The integrators, imported on first use: the linear one loads python-control and
-#: scipy.signal (~2 s), which the checks and the road tools above do not need (the
-#: report's main process refuses a bad bump run with them before any analysis).
+#: The integrators, imported on first use: the nonlinear one loads scipy.integrate, which
+#: the checks and the road tools above do not need (the report's main process refuses a
+#: bad bump run with them before any analysis).
 _LAZY = {"simulate_linear": "motovert.simulate.linear",
          "simulate_nonlinear": "motovert.simulate.nonlinear",
          "nonlinear_system": "motovert.simulate.nonlinear",

@@ -1,7 +1,7 @@
 """Linear time simulation: the first-order-hold discretisation of python-control's
 ``forced_response``, run as a compiled modal recursion (:func:`foh_response`).
 
-The model is realised in the road-displacement form of :func:`motovert.lti.state_space`:
+The model is realised in the road-displacement form of :func:`motovert.lti.realisation`:
 states ``x = [q, p]`` with ``p = q' - M^-1 E_v r``, so tyre damping (the road velocity
 ``r'`` in the tyre force) needs no differentiator: a sharp step in r makes q' jump by
 ``M^-1 E_v dr``, the tyre damper's impulse, by itself.  The first-order hold integrates
@@ -16,10 +16,10 @@ from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
-from scipy.signal import lfilter
 
+from motovert._recursion import first_order
 from motovert.errors import InputError
-from motovert.lti import state_space
+from motovert.lti import realisation
 from motovert.simulate._common import build_result, prepare, static_offsets, tyre_edges
 from motovert.simulate.result import lift_off_intervals
 
@@ -37,8 +37,8 @@ def foh_response(A, B, t, U, x0):
     ``expm([[A dt, B dt, 0], [0, 0, I], [0, 0, 0]]) = [[Ad, Bd0 + Bd1, Bd1], ...]``,
     ``x_{k+1} = Ad x_k + Bd0 u_k + Bd1 u_{k+1}``, exact when u is linear between the
     samples.  The recursion runs in the eigenvector basis of Ad, one first-order
-    complex filter per mode (``scipy.signal.lfilter``, compiled) instead of a Python
-    loop over the samples; when the eigenvectors are ill-conditioned (cond >
+    complex recursion per mode (:func:`motovert._recursion.first_order`, whole-array
+    numpy) instead of a Python loop over the samples; when the eigenvectors are ill-conditioned (cond >
     1e8: near-defective eigenvalues) it falls back to the plain loop.
 
     Parameters
@@ -74,8 +74,7 @@ def foh_response(A, B, t, U, x0):
         return X
     z0 = np.linalg.solve(V, x0.astype(complex))
     Z = np.linalg.solve(V, W.astype(complex))
-    for j in range(n):    # z_j[k] = lam_j z_j[k-1] + w_j[k-1]
-        Z[j] = lfilter([1.0], [1.0, -lam[j]], Z[j], zi=[lam[j] * z0[j]])[0]
+    first_order(lam, Z, z0, out=Z)    # z_j[k] = lam_j z_j[k-1] + w_j[k-1]
     X[:, 1:] = (V @ Z).real
     return X
 
@@ -250,26 +249,26 @@ def simulate_linear(model, params=None, *, road, speed, duration, dt=1e-3, x0=No
         r = s.road.sample(t_run)[0]
         u = np.array([np.zeros(t_run.size) if f is None else [f(x) for x in t_run]
                       for f in s.force_funcs], dtype=float).reshape(-1, t_run.size)
-    sys = state_space(model, s.pset, road="displacement")
+    real = realisation(model, num, road="displacement")  # arrays: no python-control
     U = np.vstack([r, u])
-    X = foh_with_jumps(np.asarray(sys.A), np.asarray(sys.B), t_run, U,
+    X = foh_with_jumps(real["A"], real["B"], t_run, U,
                        np.concatenate([q0, p0]), s.road.jumps(float(t_run[-1])))
     keep = slice(None, None, substeps)
     states = X[:, keep]
     q, qd = states[:n], states[n:] + G @ s.r
     qdd = Minv @ (-num.K @ q - num.C @ qd + num.E_road @ s.r + num.E_road_vel @ s.rd
                   + num.E_force @ s.u)
-    y_sys = (np.asarray(sys.C) @ states + np.asarray(sys.D) @ U[:, keep])
+    y_sys = (real["C"] @ states + real["D"] @ U[:, keep])
     maps = model.output_maps(num)
-    missing = [k for k in model.output_names if k not in sys.output_labels]
+    missing = [k for k in model.output_names if k not in real["outputs"]]
     outputs = {}
     if missing:
         idx = [model.output_names.index(k) for k in missing]
         rows = {k: v[idx] for k, v in maps.items()}
         extra = dict(zip(missing, _rows_apply(rows, q, qd, qdd, s.r, s.rd, s.u), strict=True))
     for name in model.output_names:
-        if name in sys.output_labels:
-            outputs[name] = y_sys[sys.output_labels.index(name)].copy()
+        if name in real["outputs"]:
+            outputs[name] = y_sys[real["outputs"].index(name)].copy()
         else:
             outputs[name] = extra[name]
 
