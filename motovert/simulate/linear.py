@@ -38,8 +38,9 @@ def foh_response(A, B, t, U, x0):
     ``x_{k+1} = Ad x_k + Bd0 u_k + Bd1 u_{k+1}``, exact when u is linear between the
     samples.  The recursion runs in the eigenvector basis of Ad, one first-order
     complex recursion per mode (:func:`motovert._recursion.first_order`, whole-array
-    numpy) instead of a Python loop over the samples; when the eigenvectors are ill-conditioned (cond >
-    1e8: near-defective eigenvalues) it falls back to the plain loop.
+    numpy) instead of a Python loop over the samples; when the eigenvectors are
+    ill-conditioned (cond > 1e8: near-defective eigenvalues) it falls back to the plain
+    loop.
 
     Parameters
     ----------
