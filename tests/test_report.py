@@ -34,7 +34,7 @@ def test_report_holds_every_section(bike_report):
         assert heading in html
         assert anchor in data["sections"]
     # Self-contained: figures embedded, nothing fetched from the network.
-    assert "data:image/png;base64," in html
+    assert "data:image/svg+xml;base64," in html
     assert not re.search(r"""(src|href)=["']https?:""", html)
 
 

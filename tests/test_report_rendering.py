@@ -1,8 +1,8 @@
-"""The report's figures drawn by child processes: the same PNG, every fallback, no leftovers.
+"""The report's figures drawn by child processes: the same SVG, every fallback, no leftovers.
 
-The reference for each PNG is the same figure drawn in this process by
-``matplotlib.figure.Figure.savefig`` (``encode_png``): a figure drawn by a forked child
-must be byte for byte that PNG, whichever way it was produced.
+The reference for each SVG is the same figure drawn in this process by
+``matplotlib.figure.Figure.savefig`` (``encode_figure``): a figure drawn by a forked child
+must be byte for byte that SVG, whichever way it was produced.
 """
 
 import base64
@@ -15,7 +15,7 @@ from matplotlib.artist import Artist
 
 from motovert.report import rendering
 from motovert.report.html import figure
-from motovert.report.rendering import FigureJobs, encode_png, parallel_figures, png_base64
+from motovert.report.rendering import FigureJobs, encode_figure, figure_base64, parallel_figures
 
 
 def _figure(seed):
@@ -25,15 +25,17 @@ def _figure(seed):
     return fig
 
 
-def test_children_draw_the_same_png_as_this_process():
-    expected = [encode_png(_figure(k), 60) for k in range(3)]
+def test_children_draw_the_same_svg_as_this_process():
+    expected = [encode_figure(_figure(k), 60) for k in range(3)]
     with parallel_figures(jobs=2) as jobs:
-        tokens = [png_base64(_figure(k), 60) for k in range(3)]
+        tokens = [figure_base64(_figure(k), 60) for k in range(3)]
         assert all(t.startswith("\x00motovert-figure-") for t in tokens)
         assert len(jobs.pending) <= 2  # never more children than jobs at once
         page = jobs.resolve("|".join(tokens))
     assert page.split("|") == expected
-    assert base64.b64decode(expected[0]).startswith(b"\x89PNG")
+    svg = base64.b64decode(expected[0])
+    assert svg.startswith(b"<?xml") and svg.rstrip().endswith(b"</svg>")
+    assert b"<text" in svg  # text kept as text (svg.fonttype none), not glyph paths
 
 
 def test_html_figure_inside_and_outside_the_block_is_the_same_page():
@@ -59,21 +61,21 @@ def test_a_child_that_fails_is_redrawn_here():
     fig = _figure(2)
     fig.add_artist(_FailsInChild())
     with parallel_figures(jobs=2) as jobs:
-        token = png_base64(fig, 60)
+        token = figure_base64(fig, 60)
         assert token in jobs.pending
         data = jobs.resolve(token)
     fig2 = _figure(2)
     fig2.add_artist(_FailsInChild())
-    assert data == encode_png(fig2, 60)
+    assert data == encode_figure(fig2, 60)
 
 
 def test_no_fork_or_one_job_draws_here(monkeypatch):
-    expected = encode_png(_figure(3), 60)
+    expected = encode_figure(_figure(3), 60)
     with parallel_figures(jobs=1):
-        assert png_base64(_figure(3), 60) == expected
+        assert figure_base64(_figure(3), 60) == expected
     monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", "1")
     with parallel_figures() as jobs:
-        assert jobs.jobs == 1 and png_base64(_figure(3), 60) == expected
+        assert jobs.jobs == 1 and figure_base64(_figure(3), 60) == expected
     monkeypatch.delenv("MOTOVERT_FIGURE_JOBS")
 
     def refuse():
@@ -81,13 +83,13 @@ def test_no_fork_or_one_job_draws_here(monkeypatch):
 
     monkeypatch.setattr(rendering.os, "fork", refuse)
     with parallel_figures(jobs=2):
-        assert png_base64(_figure(3), 60) == expected
-    assert png_base64(_figure(3), 60) == expected  # outside any block: drawn here
+        assert figure_base64(_figure(3), 60) == expected
+    assert figure_base64(_figure(3), 60) == expected  # outside any block: drawn here
 
 
 def test_leaving_early_stops_the_children_and_removes_the_files():
     with pytest.raises(KeyboardInterrupt), parallel_figures(jobs=2) as jobs:
-        png_base64(_figure(4), 60)
+        figure_base64(_figure(4), 60)
         pids = [pid for pid, *_ in jobs.pending.values()]
         folder = jobs._folder
         raise KeyboardInterrupt
@@ -103,7 +105,7 @@ def test_a_hung_child_is_stopped_and_the_figure_drawn_here(monkeypatch):
     jobs = FigureJobs(2)
     token = jobs.submit(_figure(5), 60)
     try:
-        assert jobs.resolve(token) == encode_png(_figure(5), 60)
+        assert jobs.resolve(token) == encode_figure(_figure(5), 60)
     finally:
         jobs.close()
 
@@ -116,7 +118,7 @@ def test_a_process_with_other_threads_is_not_forked():
     other.start()
     try:
         with parallel_figures(jobs=2) as jobs:
-            assert png_base64(_figure(6), 60) == encode_png(_figure(6), 60)
+            assert figure_base64(_figure(6), 60) == encode_figure(_figure(6), 60)
             assert not jobs.pending
     finally:
         release.set()
@@ -150,11 +152,11 @@ def test_a_deferred_figure_whose_child_fails_is_built_here():
         return fig
 
     with parallel_figures(jobs=2) as jobs:
-        token = png_base64(make, 60)
+        token = figure_base64(make, 60)
         assert token in jobs.pending
         data = jobs.resolve(token)
     assert built == [here]  # the child's attempt failed; built again here, once
-    assert data == encode_png(make, 60)
+    assert data == encode_figure(make, 60)
 
 
 class _Ctx:
@@ -185,7 +187,7 @@ def test_a_section_worker_returns_what_this_process_computes():
         assert handle is not None and jobs.workers == [handle[0]]
         got = jobs.collect_sections(handle)
         assert not jobs.workers
-    assert got == expected  # figures included: the worker's children drew the same PNGs
+    assert got == expected  # figures included: the worker's children drew the same SVGs
     assert len(ctx.summary) == 1  # the worker added its lines to its own copy only
 
 

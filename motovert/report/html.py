@@ -1,6 +1,6 @@
 """HTML building blocks of the self-contained report: numbers, tables, figures, maths.
 
-Everything here is offline: figures are embedded PNGs, maths is presentation MathML
+Everything here is offline: figures are embedded SVGs, maths is presentation MathML
 (typeset by the browser itself, no script, no font or file fetched).
 """
 
@@ -152,7 +152,7 @@ def table(columns, rows, caption="", table_id=None):
 
 
 def figure(fig, caption, alt=None, dpi=96):
-    """A matplotlib Figure embedded as a base64 PNG ``<figure>`` (then closed).
+    """A matplotlib Figure embedded as a base64 SVG ``<figure>`` (then closed).
 
     The figure is saved as laid out by its plotting function (no
     ``bbox_inches="tight"``, which redraws every log axis once more).  Inside
@@ -172,16 +172,17 @@ def figure(fig, caption, alt=None, dpi=96):
     alt : str, optional
         The image's alt text (default the caption).
     dpi : float
+        Dots per inch of any raster part; the SVG itself is the figure's size in points.
     """
     import matplotlib.pyplot as plt  # imported here, before any child is forked
 
-    from motovert.report.rendering import png_base64
+    from motovert.report.rendering import FIGURE_MIME, figure_base64
 
-    data = png_base64(fig, dpi)  # inside build_report: drawn by a child process meanwhile
+    data = figure_base64(fig, dpi)  # inside build_report: drawn by a child process meanwhile
     if not callable(fig):
         plt.close(fig)
     return (f'<figure><img alt="{escape(alt or caption)}" '
-            f'src="data:image/png;base64,{data}"><figcaption>{escape(caption)}</figcaption>'
+            f'src="data:{FIGURE_MIME};base64,{data}"><figcaption>{escape(caption)}</figcaption>'
             "</figure>")
 
 

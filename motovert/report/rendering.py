@@ -1,14 +1,14 @@
-"""The report's figures drawn to PNG on the machine's other cores while the report computes.
+"""The report's figures drawn to SVG on the machine's other cores while the report computes.
 
 Drawing a figure (``savefig``: tick layout, text, rasterising) is most of the report's
 time, and it needs nothing from the sections that follow.  Inside
 :func:`parallel_figures` (which :func:`motovert.report.build_report` opens),
-:func:`png_base64` forks a child process that draws the figure into a temporary PNG
+:func:`figure_base64` forks a child process that draws the figure into a temporary SVG
 file and returns at once with a placeholder; the caller goes on with the next section,
-and :meth:`FigureJobs.resolve` swaps each placeholder for its PNG (base64) at the end.
+and :meth:`FigureJobs.resolve` swaps each placeholder for its SVG (base64) at the end.
 
 Fork copies the figure as it is (copy-on-write memory): nothing is pickled, any
-Figure a section builds can be drawn this way, and the PNG is the same bytes as one
+Figure a section builds can be drawn this way, and the SVG is the same bytes as one
 drawn in this process.  Where fork is missing (Windows), refused (process limits) or a
 child fails or hangs, the figure is drawn in this process instead: the page is the
 same either way, only slower.  A process running other threads (a notebook kernel)
@@ -34,7 +34,8 @@ import tempfile
 import threading
 import time
 
-__all__ = ["png_base64", "parallel_figures", "FigureJobs", "encode_png", "REPORT_RC"]
+__all__ = ["figure_base64", "parallel_figures", "FigureJobs", "encode_figure", "REPORT_RC",
+           "FIGURE_MIME"]
 
 #: A child still drawing after this many seconds is stopped and the figure drawn here
 #: (the largest report figure takes about 1 s of CPU; this only guards against a hang).
@@ -51,17 +52,24 @@ _ACTIVE = None  # the FigureJobs of the innermost parallel_figures(), if any
 #: matplotlib settings the report draws with.  ``axes.titley`` fixed at the top of the
 #: axes skips matplotlib's search for a title position clear of top tick labels and
 #: offset texts (a tight bounding box of every y axis per titled axes, each draw): the
-#: report's figures have none there, so their PNGs are byte for byte the same, drawn
+#: report's figures have none there, so their SVGs are byte for byte the same, drawn
 #: sooner.
 REPORT_RC = {"axes.titley": 1.0}
 
-#: zlib level of the PNGs: 3 compresses a report figure in half the time of the default
-#: 6, for files about 5 % larger.
-PNG_COMPRESS_LEVEL = 3
+#: The figures are SVG: vector (sharp at any zoom), about half the bytes of the PNGs they
+#: replaced, and about a fifth less time to draw, because the text is written as text
+#: (``svg.fonttype: none``, in the fonts matplotlib lays it out for and then the
+#: browser's sans-serif) instead of rasterised glyph by glyph.  The hash salt and the
+#: missing date make the same figure the same bytes in any process.
+FIGURE_MIME = "image/svg+xml"
+_SVG_RC = {"svg.fonttype": "none", "svg.hashsalt": "motovert"}
 
 
 def _draw(fig, file, dpi):
-    fig.savefig(file, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+    import matplotlib
+
+    with matplotlib.rc_context(_SVG_RC):
+        fig.savefig(file, format="svg", dpi=dpi, metadata={"Date": None})
 
 
 def _figure(fig):
@@ -69,8 +77,8 @@ def _figure(fig):
     return fig() if callable(fig) else fig
 
 
-def encode_png(fig, dpi):
-    """``fig`` (a Figure, or a callable building one) drawn as PNG, base64 text, here."""
+def encode_figure(fig, dpi):
+    """``fig`` (a Figure, or a callable building one) drawn as SVG, base64 text, here."""
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
@@ -108,26 +116,26 @@ class FigureJobs:
     def __init__(self, jobs):
         self.jobs = jobs if hasattr(os, "fork") else 0
         self.pending = {}
-        self.done = {}  # placeholder -> PNG (base64) of the figures drawn
+        self.done = {}  # placeholder -> SVG (base64) of the figures drawn
         self.workers = []  # pids of section workers still to collect
         self._parent = os.getpid()
         self._folder = None
         self._count = 0
 
     def submit(self, fig, dpi):
-        """A placeholder for ``fig``'s PNG drawn by a child, or the PNG itself (base64).
+        """A placeholder for ``fig``'s SVG drawn by a child, or the SVG itself (base64).
 
         ``fig``: a Figure, or a callable building one (then built in the child).
         """
         if not self._may_fork():
-            return encode_png(fig, dpi)
+            return encode_figure(fig, dpi)
         while len(self.pending) >= self.jobs:
             self._finish(next(iter(self.pending)))
-        token, path = self._slot("png")
+        token, path = self._slot("svg")
         try:
             pid = os.fork()
         except OSError:
-            return encode_png(fig, dpi)
+            return encode_figure(fig, dpi)
         if pid == 0:  # the child: draw, write, leave without running the parent's exit code
             code = 1
             try:
@@ -234,15 +242,15 @@ class FigureJobs:
             try:
                 with open(path, "rb") as f:
                     data = f.read()
-                if data.startswith(b"\x89PNG"):
+                if data.startswith(b"<?xml") and data.rstrip().endswith(b"</svg>"):
                     self.done[token] = base64.b64encode(data).decode("ascii")
                     return
             except OSError:
                 pass
-        self.done[token] = encode_png(fig, dpi)
+        self.done[token] = encode_figure(fig, dpi)
 
     def resolve(self, text):
-        """``text`` with every placeholder replaced by its PNG (waits for the children)."""
+        """``text`` with every placeholder replaced by its SVG (waits for the children)."""
         for token in list(self.pending):
             self._finish(token)
         for token, data in self.done.items():
@@ -283,7 +291,7 @@ def _work(sections, ctx, path, jobs):
 
 @contextlib.contextmanager
 def parallel_figures(jobs=None):
-    """Draw the figures :func:`png_base64` is given meanwhile in child processes.
+    """Draw the figures :func:`figure_base64` is given meanwhile in child processes.
 
     Yields the :class:`FigureJobs`; call its ``resolve(text)`` on the finished page
     before leaving the block.  Leaving (normally, by an error or Ctrl-C) stops any child
@@ -304,12 +312,12 @@ def parallel_figures(jobs=None):
         pool.close()
 
 
-def png_base64(fig, dpi):
-    """``fig`` as base64 PNG text, or a placeholder for it inside :func:`parallel_figures`.
+def figure_base64(fig, dpi):
+    """``fig`` as base64 SVG text, or a placeholder for it inside :func:`parallel_figures`.
 
     ``fig`` is a matplotlib Figure, or a callable without arguments that builds one: a
     child then builds it as well as drawing it, so this process spends no time on it.
     """
     if _ACTIVE is None:
-        return encode_png(fig, dpi)
+        return encode_figure(fig, dpi)
     return _ACTIVE.submit(fig, dpi)
