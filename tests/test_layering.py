@@ -20,6 +20,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 #: Layers from the bottom up; a module belongs to the longest prefix listed.
 LAYERS = [
     ("foundation", ["motovert.errors", "motovert._validate", "motovert._files",
+                    "motovert._recursion",
                     "motovert._defaults"]),
     # motovert.road and motovert.profiles: public paths re-exporting motovert.excitation
     ("engine and standards", ["motovert.graph", "motovert.excitation",

@@ -20,8 +20,10 @@ from motovert.report.writer import check_target, dumps, write_outputs
 __all__ = ["build_report", "write_report", "render_summary", "Context", "WORKER_SECTIONS"]
 
 #: Sections computed by a forked worker while this process computes the others (where
-#: fork is available): they need python-control and scipy.signal, whose imports alone
-#: take as long as every other section, and nothing of the other sections.
+#: fork is available).  The active section needs python-control and scipy.signal, whose
+#: imports take about as long as the section itself; the bump and rider sections go with
+#: it so that the two processes' shares are about even (measured: moving the bump here
+#: made the report no faster).  None needs anything of the other sections.
 WORKER_SECTIONS = frozenset({"bump", "rider", "active"})
 
 #: Imported before the worker is forked: this process's sections need them (the ride's
