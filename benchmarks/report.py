@@ -13,8 +13,13 @@ Prints, best of ``--repeat`` (default 3), wall and CPU seconds of:
 * the analyses alone (the same calls the sections make, no rendering): the floor
   the report cannot go below without faster analyses;
 * the report's figures drawn the new way (fixed layout, major grids, <= 300 points,
-  plain tick labels) and the old way (``tight_layout``, ``savefig(bbox_inches="tight")``,
-  minor grids on every log axis, every point), from the same results.
+  plain tick labels, SVG with the text as text) and the old way (``tight_layout``,
+  ``savefig(bbox_inches="tight")``, minor grids on every log axis, every point, PNG),
+  from the same results;
+* the imports the report's own process needs before its first section (numpy, sympy,
+  matplotlib, scipy's linalg, special and optimize), in a fresh interpreter: they run
+  one after another, so the report cannot finish sooner than they take plus half of
+  the rest of its CPU on 2 cores.
 
 CPU time is reported beside wall time because the machine is shared: wall time
 under load says little, CPU time is what the code costs.  The load average is printed
@@ -92,6 +97,29 @@ def best_cli(tmp, repeat):
     return {k: tuple(min(r[j] for r in v) for j in range(3)) for k, v in runs.items()}
 
 
+#: What the report's own process cannot start its sections without: the numbers (numpy,
+#: scipy's linear algebra, special functions and optimiser), the equations (sympy), the
+#: figures (matplotlib).  Imported one after another before any worker can share them.
+_IMPORTS = ("import numpy, sympy, matplotlib.pyplot, scipy.linalg, scipy.special, "
+            "scipy.optimize")
+
+
+def import_floor(repeat):
+    """(wall, cpu) of a fresh interpreter importing :data:`_IMPORTS`, best of ``repeat``."""
+    walls, cpus = [], []
+    env = {**os.environ}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    for _ in range(repeat):
+        w = time.perf_counter()
+        done = subprocess.run(
+            [sys.executable, "-c", _IMPORTS + "\nimport resource\nr = resource.getrusage("
+             "resource.RUSAGE_SELF)\nprint(r.ru_utime + r.ru_stime)"],
+            check=True, env=env, capture_output=True, text=True)
+        walls.append(time.perf_counter() - w)
+        cpus.append(float(done.stdout.split()[-1]))
+    return min(walls), min(cpus)
+
+
 def analyses():
     """The computations of the report's sections, without rendering."""
     from motovert.active import compare
@@ -128,6 +156,7 @@ def figures(results, old):
         pole_map_plot,
         vehicle_geometry,
     )
+    from motovert.report.rendering import encode_figure
 
     bike = get_model("motorcycle")
     points = None if old else 300
@@ -151,8 +180,8 @@ def figures(results, old):
                     ax.grid(True, which="both", lw=0.3)
             fig.tight_layout()
             fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
-        else:
-            fig.savefig(buf, format="png", dpi=96)
+        else:  # as the report draws them (SVG, text as text)
+            encode_figure(fig, 96)
         plt.close(fig)
 
 
@@ -166,6 +195,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         cli_run(str(Path(tmp) / "warm"))  # compiles the bytecode once, as an install does
         cli = best_cli(tmp, n)
+    imports = import_floor(n)
     from motovert.report import build_report
 
     previous = os.environ.get("MOTOVERT_FIGURE_JOBS")
@@ -191,6 +221,10 @@ def main(argv=None):
           f"{ser[1]:5.2f} own   ratio wall {par[0] / ser[0]:.2f}, total CPU "
           f"{(par[1] + par[2]) / ser[1]:.2f}, floor on 2 idle cores "
           f"{(par[1] + par[2]) / 2:.1f} s")
+    spare = par[1] + par[2] - imports[1]
+    print(f"  the imports before any section (numpy, sympy, matplotlib, scipy), one after "
+          f"another  {imports[0]:5.2f} / {imports[1]:5.2f}: the floor on 2 idle cores, these "
+          f"then the rest of the CPU halved, is {imports[1] + spare / 2:.1f} s")
     print(f"  build_report (warm process)           {report[0]:7.2f} / {report[1]:6.2f}")
     print(f"  baseline: the analyses alone          {compute[0]:7.2f} / {compute[1]:6.2f}   "
           f"report / analyses = {report[1] / compute[1]:.2f}x CPU")

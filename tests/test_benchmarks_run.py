@@ -39,3 +39,9 @@ def test_study_benchmark_runs_on_tiny_sizes():
     bench = _load("study")
     t_batch, t_eig, t_one = bench.modal_row(200, loop_n=2)
     assert t_batch > 0 and t_eig > 0 and t_one > 0
+
+
+def test_report_benchmark_import_floor_runs_once():
+    bench = _load("report")
+    wall, cpu = bench.import_floor(1)
+    assert wall > 0 and cpu > 0
