@@ -106,44 +106,55 @@ def _powers(lam, count):
     and the blocks, chained by ``lam^L``, would turn that one error into a drift of
     ``N/L`` times it over the record (the plain loop multiplies by ``lam`` itself).
     Here the powers are built by doubling, ``lam^(m + i) = lam^m lam^i``, from the
-    powers ``lam^m``, ``m = 2^b``, each rounded once (:func:`_power`): the error of
-    ``lam^i`` is at most a rounding per bit of ``i``.
+    powers ``lam^m``, ``m = 2^b``, each rounded once (:func:`_exact` squared): the
+    error of ``lam^i`` is at most a rounding per bit of ``i``.
     """
     powers = np.ones(count, dtype=complex)
-    m = 1
+    square, m = _exact(lam), 1
     while m < count:
-        powers[m:2 * m] = _power(lam, m)[0] * powers[:min(m, count - m)]
-        m *= 2
+        powers[m:2 * m] = _rounded(square)[0] * powers[:min(m, count - m)]
+        square, m = _times(square, square), 2 * m
     return powers
 
 
-#: Bits of the integers :func:`_power` keeps, twice double precision and some.
+def _power(lam, n):
+    """``lam^n`` (n >= 1) to twice double precision, as ``hi + lo`` (two complex)."""
+    square, power = _exact(lam), (1, 0, 0)
+    while True:
+        if n & 1:
+            power = _times(power, square)
+        n >>= 1
+        if not n:
+            return _rounded(power)
+        square = _times(square, square)
+
+
+#: Bits of the integers :func:`_times` keeps, twice double precision and some: each
+#: product is exact to 2^-119 of its size, so the 2 log2(n) products of :func:`_power`
+#: leave the exact power far below double precision.
 _POWER_BITS = 120
 
 
-def _power(lam, n):
-    """``lam^n`` (n >= 1) to twice double precision, as ``hi + lo`` (two complex).
-
-    Binary powering on integers: ``lam = (x + i y) 2^e``, and each product is cut back
-    to 120 bits (an error of 2^-120 of its size), so the 2 log2(n) products leave the
-    exact power far below double precision; ``hi`` is it rounded once, ``lo`` the rest.
-    """
-    def cut(x, y, e):
-        shift = max(abs(x).bit_length(), abs(y).bit_length()) - _POWER_BITS
-        return (x >> shift, y >> shift, e + shift) if shift > 0 else (x, y, e)
-
+def _exact(lam):
+    """``lam`` as integers ``(x, y, e)``, ``lam = (x + i y) 2^e``, exactly."""
     (a, a_den), (b, b_den) = lam.real.as_integer_ratio(), lam.imag.as_integer_ratio()
     k = max(a_den, b_den).bit_length() - 1                  # the denominators are 2^k
-    base = cut(a * ((1 << k) // a_den), b * ((1 << k) // b_den), -k)
-    x, y, e = 1, 0, 0
-    while True:
-        if n & 1:
-            x, y, e = cut(x * base[0] - y * base[1], x * base[1] + y * base[0], e + base[2])
-        n >>= 1
-        if not n:
-            break
-        bx, by, be = base
-        base = cut(bx * bx - by * by, 2 * bx * by, 2 * be)
+    return _cut(a * ((1 << k) // a_den), b * ((1 << k) // b_den), -k)
+
+
+def _times(p, q):
+    """The product of two :func:`_exact` numbers, cut back to 120 bits."""
+    return _cut(p[0] * q[0] - p[1] * q[1], p[0] * q[1] + p[1] * q[0], p[2] + q[2])
+
+
+def _cut(x, y, e):
+    shift = max(abs(x).bit_length(), abs(y).bit_length()) - _POWER_BITS
+    return (x >> shift, y >> shift, e + shift) if shift > 0 else (x, y, e)
+
+
+def _rounded(p):
+    """An :func:`_exact` number as ``hi + lo``: ``hi`` it rounded once, ``lo`` the rest."""
+    x, y, e = p
     hi_x, hi_y = float(x), float(y)                         # whole numbers: exact rests
     return (complex(math.ldexp(hi_x, e), math.ldexp(hi_y, e)),
             complex(math.ldexp(float(x - int(hi_x)), e), math.ldexp(float(y - int(hi_y)), e)))
