@@ -73,9 +73,10 @@ def test_a_slow_pole_of_any_phase_rounds_like_the_loop_over_a_long_record(lam):
     ref = exact_loop(lam, w, 0.5 - 0.5j)
     got = first_order(lam, w, 0.5 - 0.5j)
     # The plain double loop rounds once per step and its errors add like a random
-    # walk: ~sqrt(N) eps of the record (measured: 1e-14 here, as scipy's lfilter).  The
+    # walk: ~sqrt(N) eps of the record (measured: 2e-15 here, scipy's lfilter 5e-14
+    # over 10^6 samples of the same poles).  The
     # old single-rounded lam^L drifted instead: 8e-12 for the first pole, N/L = 450
-    # times one power's error.  4 sqrt(N) eps = 2e-13.
+    # times one power's error.  4 sqrt(N) eps = 4e-13.
     assert np.max(np.abs(got - ref)) <= 4 * math.sqrt(n) * EPS * np.max(np.abs(ref))
 
 
@@ -92,8 +93,9 @@ def test_poles_of_every_magnitude_and_phase_round_like_the_loop():
             w = rng.standard_normal(n) + 1j * rng.standard_normal(n)
             ref = exact_loop(lam, w, 1 + 1j)
             got = first_order(lam, w, 1 + 1j)
-            # as above: sqrt(N) roundings of the record at most (measured: within 4x of
-            # the double loop's own error on every pole of the grid, 4e-15 at worst)
+            # as above: sqrt(N) roundings of the record at most (measured on this grid
+            # over 20 000 samples: within 4x of the double loop's own error, 4e-15 at
+            # worst, where the old powers gave up to 3.5e-13 here)
             assert np.max(np.abs(got - ref)) <= 4 * math.sqrt(n) * EPS * np.max(np.abs(ref)), lam
 
 
@@ -182,9 +184,9 @@ def test_weighted_time_history_is_scipys_bilinear_sosfilt(weighting, fs):
     ref = _scipy_weighting(ISO2631_WEIGHTINGS[weighting], fs, acc)
     # Both round the high-pass double pole at ~2 pi f1 / fs from z = 1, whose sum of
     # rounded inputs is amplified up to (fs / (2 pi f1))^2 (the sections differ: scipy
-    # pairs the poles its own way): 4 eps that of the record, 4e-14 at 50 Hz and 3e-8
-    # at 20 kHz (measured: a fifth and a sixtieth of it; both are as close to a
-    # long-double run of the same sections).
+    # pairs the poles its own way): 4 eps that of the record, 3.5e-13 at 50 Hz and
+    # 6e-8 at 20 kHz (measured: 3e-14 and 5e-10, also over 10^6 samples; this code is
+    # as close as scipy's, or closer, to a long-double run of the same sections).
     bound = 4 * EPS * (fs / (2 * math.pi * ISO2631_WEIGHTINGS[weighting].f1)) ** 2
     assert np.max(np.abs(got - ref)) <= bound * np.max(np.abs(ref))
 
@@ -229,8 +231,8 @@ def test_the_linear_simulation_is_control_forced_response(model, road, speed, dt
     # Same discretisation, so they differ by rounding: eig(Ad) rounds each pole by
     # ~cond(V) eps (Bauer-Fike), a phase error that grows over the slowest mode's
     # memory, 1 / (dt rate) samples, plus the modal basis' cond(V) eps: 10 times
-    # that bound (measured: 1.7e-11 against 2e-10 at dt = 1e-4; the recursion alone is
-    # 1e-14 of a long-double loop)
+    # that bound (measured: 1.7e-11 against 4e-10 at dt = 1e-4; the recursion alone is
+    # within 1e-14 of a long-double loop, so the rest is eig's)
     A = np.asarray(sys.A)
     cond = np.linalg.cond(np.linalg.eig(scipy.linalg.expm(A * dt))[1])
     memory = 1.0 / (dt * np.min(-np.linalg.eigvals(A).real))

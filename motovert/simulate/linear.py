@@ -1,5 +1,5 @@
 """Linear time simulation: the first-order-hold discretisation of python-control's
-``forced_response``, run as a compiled modal recursion (:func:`foh_response`).
+``forced_response``, run as a vectorised modal recursion (:func:`foh_response`).
 
 The model is realised in the road-displacement form of :func:`motovert.lti.realisation`:
 states ``x = [q, p]`` with ``p = q' - M^-1 E_v r``, so tyre damping (the road velocity
