@@ -106,8 +106,8 @@ def _powers(lam, count):
     and the blocks, chained by ``lam^L``, would turn that one error into a drift of
     ``N/L`` times it over the record (the plain loop multiplies by ``lam`` itself).
     Here the powers are built by doubling, ``lam^(m + i) = lam^m lam^i``, from the
-    powers ``lam^m``, ``m = 2^b``, each rounded once (:func:`_exact` squared): the
-    error of ``lam^i`` is at most a rounding per bit of ``i``.
+    powers ``lam^m``, ``m = 2^b``, each rounded once (squared in :func:`_times`): the
+    error of ``lam^i`` is at most two roundings per bit of ``i``.
     """
     powers = np.ones(count, dtype=complex)
     square, m = _exact(lam), 1
@@ -136,7 +136,8 @@ _POWER_BITS = 120
 
 
 def _exact(lam):
-    """``lam`` as integers ``(x, y, e)``, ``lam = (x + i y) 2^e``, exactly."""
+    """``lam`` as integers ``(x, y, e)``, ``lam = (x + i y) 2^e``, to 120 bits (exactly
+    unless its parts differ in size by more than 2^67)."""
     (a, a_den), (b, b_den) = lam.real.as_integer_ratio(), lam.imag.as_integer_ratio()
     k = max(a_den, b_den).bit_length() - 1                  # the denominators are 2^k
     return _cut(a * ((1 << k) // a_den), b * ((1 << k) // b_den), -k)
@@ -148,6 +149,7 @@ def _times(p, q):
 
 
 def _cut(x, y, e):
+    """``(x + i y) 2^e`` with the larger of ``x, y`` cut down to 120 bits."""
     shift = max(abs(x).bit_length(), abs(y).bit_length()) - _POWER_BITS
     return (x >> shift, y >> shift, e + shift) if shift > 0 else (x, y, e)
 
