@@ -10,12 +10,20 @@ frequency map of the bilinear transform, and ``control.forced_response``.
 import math
 
 import control
+import mpmath
 import numpy as np
 import pytest
 import scipy.linalg
 from scipy import signal
 
-from motovert._recursion import _FIR_TAPS, _NEGLIGIBLE_NEPERS, first_order, zpk_cascade
+from motovert._recursion import (
+    _FIR_TAPS,
+    _NEGLIGIBLE_NEPERS,
+    _power,
+    _powers,
+    first_order,
+    zpk_cascade,
+)
 from motovert.analysis.weighting import (
     ISO2631_WEIGHTINGS,
     _digital_sections,
@@ -78,6 +86,29 @@ def test_a_slow_pole_of_any_phase_rounds_like_the_loop_over_a_long_record(lam):
     # old single-rounded lam^L drifted instead: 8e-12 for the first pole, N/L = 450
     # times one power's error.  4 sqrt(N) eps = 4e-13.
     assert np.max(np.abs(got - ref)) <= 4 * math.sqrt(n) * EPS * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize("lam", [np.exp(0.3j), -1 + 0j, 0.5 - 0.25j, 1 + 1e-300j,
+                                 -1 + 5e-324j, 3e-3 + 4e-3j, 1.00001 * np.exp(2j)])
+def test_the_powers_of_a_pole_are_those_of_300_bit_arithmetic(lam):
+    exact = mpmath.mpc(lam.real, lam.imag)
+    with mpmath.workprec(300):
+        for n in (1, 2, 3, 64, 1000, 4097):
+            if abs(n * math.log(abs(lam))) > 600:              # beyond double's range
+                continue
+            hi, lo = _power(lam, n)
+            power = exact ** n
+            # 120-bit products, 2 log2(n) of them: 2^-100 of the power, far below the
+            # double rounding of hi (half an ulp of each part)
+            assert abs(mpmath.mpc(hi.real, hi.imag) + mpmath.mpc(lo.real, lo.imag) - power) \
+                <= 2.0 ** -100 * abs(power)
+            assert abs(mpmath.mpc(hi.real, hi.imag) - power) <= (EPS / 2 + 2.0 ** -100) * abs(power)
+        count = 1000 if abs(1000 * math.log(abs(lam))) < 600 else 64
+        powers = _powers(lam, count)
+        for i in (1, 2, 3, count // 2 - 1, count - 1):
+            # two roundings (the power of two, the product) per bit of i
+            bound = 2 * bin(i).count("1") * EPS * abs(exact ** i)
+            assert abs(mpmath.mpc(powers[i].real, powers[i].imag) - exact ** i) <= bound
 
 
 MAGNITUDES = [1e-2, 0.5, 0.99, 0.99999, 1 - 1e-12, 1.0, 1 + 1e-9, 1.001]
