@@ -15,10 +15,9 @@ the plain loop: the partial sums are rounded relative to their largest term, whi
 within a few roundings of exact, ``lam^L`` to twice double precision (an error in it
 would repeat in every block: a drift of ``N/L`` of them).  Measured against the loop
 in long double: within 4 times the double loop's own error for any pole, within
-4e-15 of the record over 10^6 samples where scipy's ``lfilter`` is within 1e-13.
-A pole so fast that
-``|lam|^8 < 1e-18`` (a decay of more than 5.2 nepers a sample) is a short FIR of the
-``w`` instead: its older terms are below double precision.
+4e-15 of the record over 10^6 samples where scipy's ``lfilter`` is within 1e-13.  A
+pole so fast that ``|lam|^8 < 1e-18`` (a decay of more than 5.2 nepers a sample) is a
+short FIR of the ``w`` instead: its older terms are below double precision.
 """
 
 import math
