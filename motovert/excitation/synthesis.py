@@ -361,7 +361,7 @@ def shaping_filter_psd(freq_hz, speed, gd_n0, cutoff_n=0.01, n0=N0):
 
 def _filter_samples(n_samples, dt, a, b, rng):
     """Exact discretisation of z' = -a z + b w, started in its stationary distribution."""
-    from scipy import signal  # here: importing scipy.signal costs ~1.5 s (scipy.stats)
+    from motovert._recursion import first_order
 
     phi = math.exp(-a * dt)
     stationary = b * b / (2 * a)
@@ -369,7 +369,7 @@ def _filter_samples(n_samples, dt, a, b, rng):
     xi = rng.standard_normal(n_samples)
     xi[0] *= math.sqrt(stationary)
     xi[1:] *= math.sqrt(innovation)
-    return signal.lfilter([1.0], [1.0, -phi], xi)
+    return first_order(phi, xi).real  # z_k = phi z_{k-1} + xi_k
 
 
 def shaping_filter_profile(t, speed, gd_n0, cutoff_n=0.01, seed=None, n0=N0):

@@ -16,10 +16,10 @@ is never forked.  ``MOTOVERT_FIGURE_JOBS=1`` (or 0) draws every figure in
 this process; the default is one job per available core.
 
 Whole sections can go to a child the same way (:meth:`FigureJobs.submit_sections`):
-the report's sections that need python-control and scipy.signal (whose imports are
-about a third of the report's time) are computed there while this process computes the
-others, and come back pickled; a worker that fails or hangs has its sections computed
-here instead.
+the report's active section (python-control and scipy.signal: their imports take about
+as long as the section) and the bump and rider sections are computed there while this
+process computes the others, and come back pickled; a worker that fails or hangs has
+its sections computed here instead.
 """
 
 import base64
