@@ -161,6 +161,9 @@ def _command(argv):
 
 def _one_line(text, limit=400):
     text = " ".join(str(text).split())
+    # a control character from a file or an argument (an ESC sequence that recolours or
+    # clears the terminal) is shown escaped, never sent to the terminal
+    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
