@@ -9,7 +9,6 @@ refused in one line that names the culprit, its unit and the valid range.
 import pytest
 
 from motovert.cli import main
-from motovert.errors import InputError, ParameterError
 
 
 def _one_line(capsys, argv, status=2):
@@ -47,3 +46,36 @@ def test_control_characters_in_an_error_are_shown_escaped(tmp_path, capsys, extr
 def test_control_characters_in_an_argument_are_shown_escaped(capsys):
     err = _one_line(capsys, ["tune", "--bounds", "k\x1b[31m=1:2"])
     assert "bounds given for k\\x1b[31m, which is not varied" in err and "\x1b" not in err
+
+
+# ------------------------------------------------- suspension curves beyond the float range
+
+
+@pytest.mark.parametrize(("table", "message"), [
+    # the slope (-1e308 - 0) / (-1e-308 - 0) overflows: it was "the computation failed
+    # numerically (RuntimeWarning: overflow encountered in divide)"
+    ("deflection = [-1e-308, 0, 1e-308]\nforce = [-1e308, 0, 1e308]\n",
+     "curves.spring_front: the slope of segment 1 (deflection -1e-308 to 0 m, force -1e+308 "
+     "to 0 N) must be finite [N per m]: it overflows double precision (1.8e308)"),
+    # a 400-digit TOML integer: "failed numerically (OverflowError: int too large to
+    # convert to float)"
+    ("deflection = [-1, 0, 1]\nforce = [-1, 0, 1" + "0" * 400 + "]\n",
+     "curves.spring_front.force must be finite [N]: value 3 is an integer beyond the float "
+     "range (1.8e308)"),
+    # slopes 1e308 and 1.7e308 are finite, their sum is not: the tangent k_sf was inf and
+    # blamed on "k_sf must be finite [N/m], got inf"; now the stiffness guard names it
+    ("deflection = [-1, 0, 1]\nforce = [-1e308, 0, 1.7e308]\n",
+     "the most extreme value is k_sf = 1.35e+308 [N/m]"),
+])
+def test_a_curve_beyond_the_float_range_is_bad_input(tmp_path, capsys, table, message):
+    path = tmp_path / "curve.toml"
+    path.write_text(_sport_bike() + "[curves.spring_front]\n" + table)
+    assert message in _one_line(capsys, ["modes", "--params", str(path)])
+
+
+def test_a_steep_but_finite_curve_keeps_its_slopes():
+    from motovert.suspension.curves import Curve
+
+    # (1e300 - 0) / (1 - 0): large, finite, kept exactly (the stiffness guard judges it)
+    c = Curve("damper", [-1.0, 0.0, 1.0], [-1.0, 0.0, 1e300])
+    assert c.slopes == (1.0, 1e300) and c.tangent() == 0.5 + 0.5e300

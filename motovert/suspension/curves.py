@@ -103,9 +103,18 @@ class Curve:
             raise ParameterError(f"{self.where}: the curve must pass through (0, 0) (no force "
                                  f"at the static position), but {fname}({xname} = 0) = "
                                  f"{at_zero:g} {funit}")
+        with np.errstate(over="ignore"):  # refused just below, naming the segment
+            slopes = np.diff(f) / np.diff(x)
+        bad = np.flatnonzero(~np.isfinite(slopes))
+        if bad.size:
+            i = int(bad[0])
+            raise ParameterError(f"{self.where}: the slope of segment {i + 1} ({xname} {x[i]:g} "
+                                 f"to {x[i + 1]:g} {xunit}, {fname} {f[i]:g} to {f[i + 1]:g} "
+                                 f"{funit}) must be finite [{funit} per {xunit}]: it overflows "
+                                 "double precision (1.8e308)")
         object.__setattr__(self, "x", tuple(float(v) for v in x))
         object.__setattr__(self, "force", tuple(float(v) for v in f))
-        object.__setattr__(self, "_slopes", tuple((np.diff(f) / np.diff(x)).tolist()))
+        object.__setattr__(self, "_slopes", tuple(slopes.tolist()))
 
     # -- evaluation ---------------------------------------------------------------------------
     def __call__(self, value):
@@ -138,7 +147,7 @@ class Curve:
         last = len(s) - 1
         left = min(max(bisect.bisect_left(x, 0.0) - 1, 0), last)    # segment ending at 0
         right = min(max(bisect.bisect_right(x, 0.0) - 1, 0), last)  # segment starting at 0
-        return 0.5 * (s[left] + s[right])
+        return 0.5 * s[left] + 0.5 * s[right]  # halves first: two slopes near 1.8e308 add to inf
 
     def to_dict(self):
         """``{abscissa key: [...], "force": [...]}``, the TOML table's keys."""
@@ -155,8 +164,13 @@ def _column(values, name, unit):
         if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
             raise ParameterError(f"{name} must be a list of numbers [{unit}]: value {i + 1} is "
                                  f"{v!r:.40}")
-        if not math.isfinite(float(v)):
-            raise ParameterError(f"{name} must be finite [{unit}]: value {i + 1} is {float(v)}")
-        out.append(float(v))
+        try:
+            v = float(v)
+        except OverflowError:  # a TOML integer of 400 digits (not printed: str() may refuse)
+            raise ParameterError(f"{name} must be finite [{unit}]: value {i + 1} is an integer "
+                                 "beyond the float range (1.8e308)") from None
+        if not math.isfinite(v):
+            raise ParameterError(f"{name} must be finite [{unit}]: value {i + 1} is {v}")
+        out.append(v)
     return np.array(out, dtype=float)
 
