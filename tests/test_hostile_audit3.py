@@ -79,3 +79,33 @@ def test_a_steep_but_finite_curve_keeps_its_slopes():
     # (1e300 - 0) / (1 - 0): large, finite, kept exactly (the stiffness guard judges it)
     c = Curve("damper", [-1.0, 0.0, 1.0], [-1.0, 0.0, 1e300])
     assert c.slopes == (1.0, 1e300) and c.tangent() == 0.5 + 0.5e300
+
+
+# ---------------------------------------------------- a measured road beyond the float range
+
+
+@pytest.mark.parametrize(("rows", "message"), [
+    # a height of 1e300 m: "failed numerically (RuntimeWarning: overflow encountered in
+    # square)"; the bump, step and sine were bounded to 1e6 m in round 2, a file was not
+    ("0,0\n1,1e300\n2,0\n", "road profile file 'road.csv', line 3: h must be between -1e+06 "
+                            "and 1e+06 [m], got 1e+300"),
+    # 1e6 m over the smallest double: the grade (the road's slope) is inf
+    ("0,0\n5e-324,1e6\n2,0\n", "road profile file 'road.csv': Samples grade between x[0] = "
+                               "0.0 and x[1] = 5e-324 [m] overflows double precision"),
+])
+def test_a_road_file_beyond_the_float_range_is_bad_input(tmp_path, capsys, monkeypatch, rows,
+                                                         message):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "road.csv").write_text("x,h\n" + rows)
+    err = _one_line(capsys, ["simulate", "--road", "file", "--file", "road.csv", "--json"])
+    assert message in err and "failed numerically" not in err
+
+
+def test_samples_heights_are_bounded_in_the_library():
+    from motovert.errors import InputError
+    from motovert.profiles import Samples
+
+    with pytest.raises(InputError, match=r"Samples height h\[1\] must be between -1e\+06 and "
+                                         r"1e\+06 \[m\], got -1.5e\+06"):
+        Samples([0.0, 1.0], [0.0, -1.5e6])
+    assert Samples([0.0, 1.0], [0.0, -1e6]).h[1] == -1e6  # the limit itself is a road

@@ -55,7 +55,7 @@ ROAD_EXTENT_M = 1e6
 MIN_ROAD_LENGTH_M = 1e-6
 
 
-def _on_road(value, name, unit, label, low=f"{-ROAD_EXTENT_M:g}"):
+def on_road(value, name, unit, label, low=f"{-ROAD_EXTENT_M:g}"):
     """``value`` if it is not a distance [m] or its magnitude is at most ROAD_EXTENT_M."""
     if unit == "m" and abs(value) > ROAD_EXTENT_M:
         raise InputError(f"{label} {name} must be between {low} and {ROAD_EXTENT_M:g} [m], "
@@ -67,7 +67,7 @@ def real_value(value, name, unit, label):
     """A finite real profile parameter (:func:`~motovert._validate.check_real`,
     InputError); a distance [m] lies within +-ROAD_EXTENT_M.
     """
-    return _on_road(check_real(value, name, unit, label=label, error=InputError), name, unit,
+    return on_road(check_real(value, name, unit, label=label, error=InputError), name, unit,
                     label)
 
 
@@ -75,7 +75,7 @@ def positive_value(value, name, unit, label):
     """A finite profile parameter > 0 (:func:`~motovert._validate.check_positive`,
     InputError); a distance [m] is at most ROAD_EXTENT_M.
     """
-    return _on_road(check_positive(value, name, unit, label=label, error=InputError), name,
+    return on_road(check_positive(value, name, unit, label=label, error=InputError), name,
                     unit, label, low="0 (excluded)")
 
 

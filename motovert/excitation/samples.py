@@ -10,7 +10,7 @@ import numpy as np
 
 from motovert._files import ROAD_FILE_MAX_BYTES, read_text_file, write_text_file
 from motovert.errors import InputError
-from motovert.excitation.profile import Profile, set_fields
+from motovert.excitation.profile import Profile, on_road, set_fields
 
 
 # --------------------------------------------------------------------------- samples
@@ -57,9 +57,19 @@ class Samples(Profile):
             i = int(np.argmax(steps <= 0))
             raise InputError(f"Samples x must increase strictly [m]; x[{i + 1}] = "
                              f"{float(xs[i + 1])!r} follows x[{i}] = {float(xs[i])!r}")
+        i = int(np.argmax(np.abs(hs)))
+        on_road(float(hs[i]), f"h[{i}]", "m", "Samples height")
+        with np.errstate(over="ignore"):  # refused just below, naming the two points
+            grades = np.diff(hs) / steps
+        if not np.all(np.isfinite(grades)):
+            i = int(np.argmax(~np.isfinite(grades)))
+            raise InputError(f"Samples grade between x[{i}] = {float(xs[i])!r} and x[{i + 1}] "
+                             f"= {float(xs[i + 1])!r} [m] overflows double precision: the "
+                             f"height changes by {float(hs[i + 1] - hs[i]):g} m over "
+                             f"{float(steps[i]):g} m")
         xs.setflags(write=False)
         hs.setflags(write=False)
-        set_fields(self, x=xs, h=hs, _grades=np.diff(hs) / steps)
+        set_fields(self, x=xs, h=hs, _grades=grades)
 
     @staticmethod
     def _column(values, name, what):
@@ -124,6 +134,7 @@ class Samples(Profile):
                     raise InputError(f"{at}: {name} is not a number, got {field!r:.80}")
                 if not math.isfinite(value):
                     raise InputError(f"{at}: {name} must be finite [m], got {field!r:.80}")
+            on_road(numbers[1], "h", "m", f"{at}:")  # a height beyond 1000 km overflows
             if xs and numbers[0] <= xs[-1]:
                 raise InputError(f"{at}: x must increase strictly [m], got x = "
                                  f"{numbers[0]!r} after x = {xs[-1]!r} (line {last})")
@@ -133,7 +144,10 @@ class Samples(Profile):
         if len(xs) < 2:
             raise InputError(f"{where} must hold at least 2 points (x [m], h [m]), "
                              f"got {len(xs)}")
-        return cls(xs, hs)
+        try:
+            return cls(xs, hs)
+        except InputError as exc:  # a grade that overflows: say which file
+            raise InputError(f"{where}: {exc}") from None
 
     def to_csv(self, path):
         """Write the samples as ``x [m],h [m]`` lines (with that header), exactly (repr)."""
