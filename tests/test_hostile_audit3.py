@@ -109,3 +109,26 @@ def test_samples_heights_are_bounded_in_the_library():
                                          r"1e\+06 \[m\], got -1.5e\+06"):
         Samples([0.0, 1.0], [0.0, -1.5e6])
     assert Samples([0.0, 1.0], [0.0, -1e6]).h[1] == -1e6  # the limit itself is a road
+
+
+# ------------------------------------------------------ the environment the report reads
+
+
+@pytest.mark.parametrize("value", ["²", "abc", "-3", "2.5"])
+def test_a_bad_figure_jobs_setting_is_refused(tmp_path, capsys, monkeypatch, value):
+    # "²" passes str.isdigit() and failed int(): "internal error: ValueError" (exit 70);
+    # the others were ignored silently and the report used every core
+    monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", value)
+    err = _one_line(capsys, ["report", "--model", "quarter_car", "--out",
+                             str(tmp_path / "out")])
+    assert ("environment variable MOTOVERT_FIGURE_JOBS must be a whole number >= 0 "
+            f"[processes] (0 or 1: draw every figure in this process), got {value!r}") in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_figure_jobs_accepts_whole_numbers(monkeypatch):
+    from motovert.report.rendering import _cores, _jobs_setting
+
+    for text, jobs in ((" 3 ", 3), ("0", 0), ("", _cores())):
+        monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", text)
+        assert _jobs_setting() == jobs

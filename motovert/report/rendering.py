@@ -97,10 +97,21 @@ def _cores():
 
 
 def _jobs_setting():
+    """``MOTOVERT_FIGURE_JOBS`` as a whole number >= 0, or one per core if it is unset."""
+    from motovert.errors import InputError
+
     text = os.environ.get("MOTOVERT_FIGURE_JOBS", "").strip()
-    if text.isdigit():
-        return int(text)
-    return _cores()
+    if not text:
+        return _cores()
+    try:
+        jobs = int(text)  # "²" passes str.isdigit() but not int(): it was an internal error
+    except ValueError:
+        jobs = -1
+    if jobs < 0:  # a typo was ignored silently: say so rather than use every core
+        raise InputError(f"environment variable MOTOVERT_FIGURE_JOBS must be a whole number "
+                         f">= 0 [processes] (0 or 1: draw every figure in this process), got "
+                         f"{text!r:.40}")
+    return jobs
 
 
 class FigureJobs:
