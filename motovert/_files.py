@@ -7,9 +7,10 @@ than its cap *before* reading it and never reads more than ``cap + 1`` bytes (a
 file that grows while it is read is caught too), and decodes strict UTF-8.  Every
 failure is one error naming the path and the reason.
 
-:func:`write_text_file` writes through a temporary file in the same folder and
-renames it over the target, so a target is never half-written, a folder is never
-overwritten, and the temporary file is removed whatever happens.
+:func:`write_text_file` (and :func:`write_file`, for figures) writes through a new
+temporary file in the same folder and renames it over the target, so a target is
+never half-written, a folder or a special file is never overwritten, and the temporary
+file is removed whatever happens.
 """
 
 import contextlib
@@ -20,7 +21,7 @@ from pathlib import Path
 
 from motovert.errors import InputError
 
-__all__ = ["read_text_file", "write_text_file", "PARAMETER_FILE_MAX_BYTES",
+__all__ = ["read_text_file", "write_text_file", "write_file", "PARAMETER_FILE_MAX_BYTES",
            "GRAPH_FILE_MAX_BYTES", "ROAD_FILE_MAX_BYTES"]
 
 #: Largest parameter-set file read [bytes] (4 MiB; a set is a few hundred bytes).
@@ -121,12 +122,32 @@ def write_text_file(path, text, *, what, error=InputError):
     The text goes to a temporary file in the target's folder, which is then
     renamed over the target: readers see the old file or the new one, never half
     of one.  A target that is a folder (or another non-regular file) is refused,
-    and the temporary file is removed on any failure.
+    and the temporary file is removed on any failure (see :func:`write_file`).
 
     Raises
     ------
     InputError (or ``error``)
         Naming the path, if it is a folder or cannot be written.
+    """
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as handle:
+            handle.write(text)
+
+    return write_file(path, write, what=what, error=error)
+
+
+def write_file(path, write, *, what, error=InputError):
+    """Make ``path`` atomically with ``write(tmp)``, which writes a temporary file; return it.
+
+    The temporary file is new (never the name of an existing file), lies in the
+    target's folder and ends in the target's suffix (a figure's format follows it);
+    it is renamed over the target, which keeps its permissions.  A target that is a
+    folder, a device, a FIFO or a link to one is refused, never replaced.
+
+    Raises
+    ------
+    InputError (or ``error``)
+        Naming the path, if it is not a regular file or cannot be written.
     """
     path = _as_path(path, what, error)
     where = f"{what} {str(path)!r}"
@@ -142,9 +163,10 @@ def write_text_file(path, text, *, what, error=InputError):
     mode = stat.S_IMODE(info.st_mode) if info is not None else 0o644
     tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                   suffix=f".tmp{path.suffix}")
+        os.close(fd)
+        write(tmp)
         os.chmod(tmp, mode)
         os.replace(tmp, path)
         tmp = None

@@ -132,3 +132,33 @@ def test_figure_jobs_accepts_whole_numbers(monkeypatch):
     for text, jobs in ((" 3 ", 3), ("0", 0), ("", _cores())):
         monkeypatch.setenv("MOTOVERT_FIGURE_JOBS", text)
         assert _jobs_setting() == jobs
+
+
+# ------------------------------------------------------------- figures written atomically
+
+
+def test_a_figure_onto_a_fifo_is_refused_and_the_fifo_kept(tmp_path, capsys):
+    import os
+    import stat
+
+    target = tmp_path / "bode.png"
+    os.mkfifo(target)
+    # the figure was drawn into a temporary file and renamed over the FIFO (or over a
+    # link to /dev/null): the user's special file was gone, exit 0
+    err = _one_line(capsys, ["bode", "--points", "20", "--out", str(target)])
+    assert f"cannot write --out '{target}': it is a FIFO (named pipe), not a regular file" in err
+    assert stat.S_ISFIFO(os.lstat(target).st_mode)
+    assert [p.name for p in tmp_path.iterdir()] == ["bode.png"]  # no temporary left
+
+
+def test_a_figure_never_deletes_a_file_named_like_its_temporary(tmp_path, capsys):
+    import os
+
+    # the temporary was always ".<stem>.<pid>.tmp.<suffix>", deleted after the rename
+    mine = tmp_path / f".bode.{os.getpid()}.tmp.png"
+    mine.write_text("the user's own file")
+    assert main(["bode", "--points", "20", "--out", str(tmp_path / "bode.png")]) == 0
+    capsys.readouterr()
+    assert mine.read_text() == "the user's own file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([mine.name, "bode.png"])
+    assert (tmp_path / "bode.png").read_bytes().startswith(b"\x89PNG")

@@ -331,20 +331,12 @@ def save_figure(fig, path, option="--out"):
         If the file type (suffix) is not one matplotlib can write, or the file cannot be
         written.
     """
-    from motovert.errors import InputError
+    from motovert._files import write_file
 
-    path = check_output(path, option)
-    suffix = path.suffix.lower().lstrip(".")
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.{suffix}")
-    try:
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, path)
-    except OSError as exc:
-        raise InputError(f"cannot write {option} {str(path)!r}: {exc.strerror or exc}") \
-            from None
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    # a new temporary name (a fixed one was deleted if the user had such a file) and a
+    # target that is a link to a device or a FIFO refused (it was replaced by the figure)
+    return write_file(check_output(path, option), lambda tmp: fig.savefig(tmp, dpi=120),
+                      what=option)
 
 
 def emit_with_figure(args, payload, text, plot):
