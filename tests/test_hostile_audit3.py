@@ -162,3 +162,22 @@ def test_a_figure_never_deletes_a_file_named_like_its_temporary(tmp_path, capsys
     assert mine.read_text() == "the user's own file"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([mine.name, "bode.png"])
     assert (tmp_path / "bode.png").read_bytes().startswith(b"\x89PNG")
+
+
+# ------------------------------------------------ the planar bike refused before any work
+
+
+def test_the_ride_gradient_refuses_a_planar_model_first():
+    from types import SimpleNamespace
+
+    from motovert.analysis.ride_gradient import RideGradient
+    from motovert.errors import InputError
+
+    # sensitivity --model motorcycle_inplane did 30 s of modal work (the gradient was
+    # made before it, but asked for the derivatives only after it) and then refused;
+    # a stand-in planar model shows the refusal comes before anything is read of it
+    planar = SimpleNamespace(name="motorcycle_inplane", graph=SimpleNamespace(planar=True))
+    with pytest.raises(InputError, match="parameter derivatives of outputs .* need the "
+                                         "symbolic outputs of a vertical model; "
+                                         "motorcycle_inplane is planar"):
+        RideGradient(planar)

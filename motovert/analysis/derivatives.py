@@ -21,7 +21,8 @@ import sympy as sp
 
 from motovert.errors import InputError
 
-__all__ = ["MatrixDerivatives", "model_derivatives", "check_equilibrium_reference"]
+__all__ = ["MatrixDerivatives", "model_derivatives", "check_equilibrium_reference",
+           "require_symbolic_outputs"]
 
 _MATRICES = ("M", "C", "K", "E_road", "E_road_vel")
 _ROWS = ("q", "qd", "qdd", "road", "road_vel")
@@ -70,6 +71,23 @@ def check_equilibrium_reference(model, numeric):
 
 
 
+def require_symbolic_outputs(model):
+    """Refuse a planar ``model``, whose outputs have no parameter derivatives (InputError).
+
+    Called before any work by what needs them (:func:`model_derivatives`, the ride
+    gradient of sensitivities and tune): the planar bike's modal work took half a minute
+    before the refusal.
+    """
+    if getattr(getattr(model, "graph", None), "planar", False):
+        # its outputs hold each joint's variable as an implemented (numeric) function of
+        # the coordinates: their static values (q = 0 inside d/dq f(q)) cannot be taken
+        # symbolically (sympy: "Can't calculate derivative wrt 0")
+        raise InputError(f"parameter derivatives of outputs (ride sensitivities, tune) need "
+                         f"the symbolic outputs of a vertical model; {model.name} is planar "
+                         "(its joint functions are numeric): vary its parameters with "
+                         "motovert study")
+
+
 def model_derivatives(model, values, outputs, wrt=None):
     """Matrices, output rows, static output values and wheelbase with their derivatives.
 
@@ -88,14 +106,8 @@ def model_derivatives(model, values, outputs, wrt=None):
     MatrixDerivatives
     """
     outputs = tuple(outputs)
-    if outputs and getattr(model.graph, "planar", False):
-        # its outputs hold each joint's variable as an implemented (numeric) function of
-        # the coordinates: their static values (q = 0 inside d/dq f(q)) cannot be taken
-        # symbolically (sympy: "Can't calculate derivative wrt 0")
-        raise InputError(f"parameter derivatives of outputs (ride sensitivities, tune) need "
-                         f"the symbolic outputs of a vertical model; {model.name} is planar "
-                         "(its joint functions are numeric): vary its parameters with "
-                         "motovert study")
+    if outputs:
+        require_symbolic_outputs(model)
     wrt = tuple(model.schema if wrt is None else wrt)
     unknown = [p for p in wrt if p not in model.schema]
     if unknown:

@@ -37,7 +37,11 @@ import scipy.linalg as sla
 from motovert import road as iso8608
 from motovert._validate import check_positive
 from motovert.analysis import dual
-from motovert.analysis.derivatives import check_equilibrium_reference, model_derivatives
+from motovert.analysis.derivatives import (
+    check_equilibrium_reference,
+    model_derivatives,
+    require_symbolic_outputs,
+)
 from motovert.analysis.ride_spectral import overflow_guard
 from motovert.comfort import comfort_point_of, weighting_realisation
 from motovert.errors import InputError, UnstableSystemError
@@ -147,6 +151,7 @@ class RideGradient:
     """
 
     def __init__(self, model, road_class="C", speed=20.0, pade_order=None):
+        require_symbolic_outputs(model)  # before the modal work that precedes the ride's
         self.pade_order = pade_order
         self.model = model
         self.road_class = iso8608.road_class(road_class).name
