@@ -181,3 +181,25 @@ def test_the_ride_gradient_refuses_a_planar_model_first():
                                          "symbolic outputs of a vertical model; "
                                          "motorcycle_inplane is planar"):
         RideGradient(planar)
+
+
+# ---------------------------------------------------------- names from a file are not markup
+
+
+def test_a_coordinate_name_is_text_in_the_report_maths():
+    import sympy as sp
+
+    from motovert.report.maths import equation_rows, to_mathml
+
+    # a graph file's coordinate (or its default "z_<node>") became raw markup in the
+    # report's MathML, so a node named "U<img src=x onerror=alert(1)>" ran script
+    name = "z_U<img src=x onerror=alert(1)>"
+    t = sp.Symbol("t")
+    z = sp.Function(name)(t)
+    html = equation_rows([sp.Eq(sp.Symbol("m") * z.diff(t, 2), -sp.Symbol("k") * z)], t)
+    html += to_mathml(sp.Matrix([sp.Symbol(name), sp.Symbol("a&b")]))
+    assert "<img" not in html and "a&b" not in html
+    # the name is still split into its base and subscript, now as text
+    assert "<mi>z</mi><mi>U&lt;img src=x onerror=alert(1)&gt;</mi>" in html
+    assert "<mi>a&amp;b</mi>" in html
+    assert to_mathml(sp.Symbol("z_s")) == "<msub><mi>z</mi><mi>s</mi></msub>"  # unchanged

@@ -6,6 +6,8 @@ report needs no script, font or network.  Time derivatives print as dots
 equations of motion as ``lhs = rhs`` rows.
 """
 
+import html
+
 import sympy as sp
 from sympy.printing.mathml import MathMLPresentationPrinter
 
@@ -31,14 +33,26 @@ class _Printer(MathMLPresentationPrinter):
 
     def _print_Symbol(self, sym, style="plain"):  # noqa: N802 (sympy's naming)
         if not isinstance(sym, _Dotted):
-            return super()._print_Symbol(sym, style)
+            return super()._print_Symbol(_escaped(sym.name), style)
         over = self.dom.createElement("mover")
         over.setAttribute("accent", "true")
-        over.appendChild(super()._print_Symbol(sp.Symbol(sym.base), style))
+        over.appendChild(super()._print_Symbol(_escaped(sym.base), style))
         dot = self.dom.createElement("mo")
         dot.appendChild(self.dom.createTextNode(_DOTS[sym.order]))
         over.appendChild(dot)
         return over
+
+
+def _escaped(name):
+    """A symbol named ``name`` with ``<``, ``>``, ``&`` and quotes as XML entities.
+
+    sympy's MathML printer writes a symbol's name into the page as it is (its patched
+    text nodes are not escaped), and a coordinate or input name comes from the user's
+    graph file, or from its node and edge names: ``z_<img src=x onerror=...>`` was
+    markup, and script, in the report.  The entities hold no ``_`` or ``^``, so the
+    name's subscripts and superscripts split as before.
+    """
+    return sp.Symbol(html.escape(name))
 
 
 def _plain(expr, time):
