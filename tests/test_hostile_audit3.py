@@ -203,3 +203,31 @@ def test_a_coordinate_name_is_text_in_the_report_maths():
     assert "<mi>z</mi><mi>U&lt;img src=x onerror=alert(1)&gt;</mi>" in html
     assert "<mi>a&amp;b</mi>" in html
     assert to_mathml(sp.Symbol("z_s")) == "<msub><mi>z</mi><mi>s</mi></msub>"  # unchanged
+
+
+def _one_mass_graph(node="A", coordinate="z"):
+    return {"ground": "Q", "nodes": ["P", node], "edges": [
+        {"name": "N", "type": "motion_driver", "tail": "Q", "head": "P", "input": "road"},
+        {"name": "M", "type": "mass", "tail": "Q", "head": node, "m": 1.0,
+         "coordinate": coordinate},
+        {"name": "K", "type": "spring", "tail": "P", "head": node, "k": 1.0}]}
+
+
+@pytest.mark.parametrize(("spec", "message"), [
+    # printed raw in every table of modes, bode, ride ... (ESC [31m turned the terminal red)
+    (_one_mass_graph(node="A\x1b[31m"), "a node needs a non-empty name, got 'A\\x1b[31m' "),
+    # a '$' pair is mathtext in every figure label: "internal error: ValueError: ... "
+    # ParseSyntaxException" from bode --out
+    (_one_mass_graph(coordinate="z$x^$"), "mass 'M': coordinate must be a name, got 'z$x^$' "),
+])
+def test_graph_names_are_printable_text_without_dollars(spec, message):
+    from motovert.errors import GraphError
+    from motovert.graph import LinearGraph
+
+    with pytest.raises(GraphError) as info:
+        LinearGraph.from_dict(spec)
+    assert message in str(info.value)
+    assert str(info.value).endswith("(a name is printable text without '$': a newline or an "
+                                    "escape sequence would rewrite the terminal, a '$' "
+                                    "starts mathtext in a figure label)")
+    LinearGraph.from_dict(_one_mass_graph(node="A é", coordinate="z_é"))  # unicode is fine

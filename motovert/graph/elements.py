@@ -73,6 +73,17 @@ def _sympify(value, name, unit, what):
                              f"[{unit}], got {value!r:.80}") from None
 
 
+#: Why a name may be refused, appended to the message: names head tables, messages and
+#: figure labels.
+NAME_RULE = ("(a name is printable text without '$': a newline or an escape sequence would "
+             "rewrite the terminal, a '$' starts mathtext in a figure label)")
+
+
+def is_name(value):
+    """True for a non-empty printable str without ``$`` (see :data:`NAME_RULE`)."""
+    return isinstance(value, str) and bool(value) and value.isprintable() and "$" not in value
+
+
 def _finite_real(expr, value, name, unit, what):
     """The float value of a numeric expression, or a ParameterError if not finite and real."""
     try:
@@ -130,13 +141,14 @@ class Element:
     placement = None
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise GraphError(f"an element needs a non-empty name, got {self.name!r}")
+        if not is_name(self.name):
+            raise GraphError(f"an element needs a non-empty name, got {self.name!r:.60} "
+                             f"{NAME_RULE}")
         for end in ("tail", "head"):
             node = getattr(self, end)
-            if not isinstance(node, str) or not node:
+            if not is_name(node):
                 raise GraphError(f"edge {self.name!r}: {end} node must be a non-empty string, "
-                                 f"got {node!r}")
+                                 f"got {node!r:.60} {NAME_RULE}")
         if self.tail == self.head:
             raise GraphError(f"edge {self.name!r} joins node {self.tail!r} to itself")
 
@@ -168,10 +180,9 @@ class Mass(Element):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.coordinate is not None and not (isinstance(self.coordinate, str)
-                                                and self.coordinate):
+        if self.coordinate is not None and not is_name(self.coordinate):
             raise GraphError(f"mass {self.name!r}: coordinate must be a name, got "
-                             f"{self.coordinate!r:.60}")
+                             f"{self.coordinate!r:.60} {NAME_RULE}")
         object.__setattr__(self, "m", _param(self.m, "m", "kg", f"mass of {self.name!r}",
                                              strict=True))
 
@@ -200,9 +211,9 @@ class Body(Mass):
                                              f"pitch inertia of {self.name!r}", strict=True))
         if self.angle is None:
             object.__setattr__(self, "angle", f"theta_{self.name}")
-        if not isinstance(self.angle, str) or not self.angle:
+        if not is_name(self.angle):
             raise GraphError(f"body {self.name!r}: angle must be a name, got "
-                             f"{self.angle!r:.60}")
+                             f"{self.angle!r:.60} {NAME_RULE}")
 
     def torque(self, thetaddot):
         """Rotational through variable: the inertia torque ``-I theta''`` [N m]."""
@@ -347,9 +358,9 @@ class ForceDriver(Element):
         super().__post_init__()
         object.__setattr__(self, "value", _signed(self.value, "value", "N",
                                                   f"force driver {self.name!r}"))
-        if self.input is not None and not (isinstance(self.input, str) and self.input):
+        if self.input is not None and not is_name(self.input):
             raise GraphError(f"force driver {self.name!r}: input must be a name, "
-                             f"got {self.input!r}")
+                             f"got {self.input!r:.60} {NAME_RULE}")
 
     def parameters(self):
         return {"value": self.value}
@@ -371,9 +382,9 @@ class MotionDriver(Element):
         super().__post_init__()
         if self.input is None:
             object.__setattr__(self, "input", f"r_{self.name}")
-        if not isinstance(self.input, str) or not self.input:
+        if not is_name(self.input):
             raise GraphError(f"motion driver {self.name!r}: input must be a name, got "
-                             f"{self.input!r}")
+                             f"{self.input!r:.60} {NAME_RULE}")
 
 
 _KIND_OF = {

@@ -49,6 +49,7 @@ import sympy as sp
 
 from motovert.errors import GraphError
 from motovert.graph.elements import (
+    NAME_RULE,
     Element,
     ForceDriver,
     Mass,
@@ -58,6 +59,7 @@ from motovert.graph.elements import (
     _check_spring_damper,
     _param,
     _signed,
+    is_name,
 )
 
 __all__ = [
@@ -72,8 +74,9 @@ DIRECTIONS = ("x", "z", "theta")
 
 
 def _name_or_none(value, what, element):
-    if value is not None and not (isinstance(value, str) and value):
-        raise GraphError(f"{element}: {what} must be a name or omitted, got {value!r:.60}")
+    if value is not None and not is_name(value):
+        raise GraphError(f"{element}: {what} must be a name or omitted, got {value!r:.60} "
+                         f"{NAME_RULE}")
     return value
 
 

@@ -26,12 +26,14 @@ from motovert._files import GRAPH_FILE_MAX_BYTES, read_text_file
 from motovert.errors import GraphError, InputError
 from motovert.graph.elements import (
     ELEMENT_TYPES,
+    NAME_RULE,
     Body,
     Element,
     ForceDriver,
     Mass,
     MotionDriver,
     RigidArm,
+    is_name,
 )
 
 __all__ = ["LinearGraph", "Tree"]
@@ -121,8 +123,9 @@ class LinearGraph:
     """
 
     def __init__(self, ground, nodes=(), edges=(), name=""):
-        if not isinstance(ground, str) or not ground:
-            raise GraphError(f"the ground node must be a non-empty name, got {ground!r}")
+        if not is_name(ground):
+            raise GraphError(f"the ground node must be a non-empty name, got {ground!r:.60} "
+                             f"{NAME_RULE}")
         self.ground = ground
         self.name = name
         self._nodes = [ground]
@@ -135,8 +138,8 @@ class LinearGraph:
     # -- building ---------------------------------------------------------------------------
     def add_node(self, node):
         """Declare a node; return ``self`` so calls chain."""
-        if not isinstance(node, str) or not node:
-            raise GraphError(f"a node needs a non-empty name, got {node!r}")
+        if not is_name(node):
+            raise GraphError(f"a node needs a non-empty name, got {node!r:.60} {NAME_RULE}")
         if node in self._nodes:
             raise GraphError(f"node {node!r} is declared twice")
         self._nodes.append(node)
