@@ -231,3 +231,28 @@ def test_graph_names_are_printable_text_without_dollars(spec, message):
                                     "escape sequence would rewrite the terminal, a '$' "
                                     "starts mathtext in a figure label)")
     LinearGraph.from_dict(_one_mass_graph(node="A é", coordinate="z_é"))  # unicode is fine
+
+
+def test_a_dollar_in_a_file_name_is_a_character_in_the_figures(tmp_path, capsys):
+    # a legal file name: its "$x^$" was parsed as mathtext in the figure's title and
+    # "internal error: ValueError: ... ParseSyntaxException" stopped bode, simulate,
+    # active, sensitivity --out and the report
+    params = tmp_path / "a$x^$.toml"
+    params.write_text(_sport_bike())
+    out = tmp_path / "bode.png"
+    assert main(["bode", "--params", str(params), "--points", "20", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert out.read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_report_draws_a_dollar_as_text():
+    import base64
+
+    from matplotlib.figure import Figure
+
+    from motovert.report.rendering import encode_figure
+
+    fig = Figure()
+    fig.add_subplot().set_title("modes of a$x^$.toml")
+    svg = base64.b64decode(encode_figure(fig, 72)).decode()
+    assert "modes of a$x^$.toml" in svg  # the text as written (svg.fonttype none)

@@ -332,7 +332,9 @@ def save_figure(fig, path, option="--out"):
         written.
     """
     from motovert._files import write_file
+    from motovert.plotting import plain_text
 
+    plain_text(fig)  # a '$' in a name is a character, not mathtext
     # a new temporary name (a fixed one was deleted if the user had such a file) and a
     # target that is a link to a device or a FIFO refused (it was replaced by the figure)
     return write_file(check_output(path, option), lambda tmp: fig.savefig(tmp, dpi=120),

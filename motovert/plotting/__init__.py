@@ -4,6 +4,7 @@ Every function takes a result object and an optional Axes and returns what it dr
 (a Figure or Axes); nothing here computes physics.
 """
 
+from motovert.plotting._axes import plain_text
 from motovert.plotting.active import (
     bump_plot,
     comparison_plot,
@@ -28,4 +29,4 @@ __all__ = ["bump_plot", "comparison_plot", "pole_plot", "rms_plot", "transmissib
            "bode_plot", "circular_layout", "graph_plot", "mode_shape_plot", "psd_plot",
            "simulation_plot", "sweep_plot", "wrap_degrees", "mode_shape_vehicle_plot",
            "pole_map_plot", "vehicle_geometry", "hardware_plot", "equivalent_plot",
-           "study_histograms", "study_scatter"]
+           "study_histograms", "study_scatter", "plain_text"]

@@ -2,10 +2,25 @@
 
 import math
 
-__all__ = ["frequency_log_axes", "log_label"]
+__all__ = ["frequency_log_axes", "log_label", "plain_text"]
 
 _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075"
                              "\u2076\u2077\u2078\u2079")
+
+
+def plain_text(fig):
+    """Draw every text of ``fig`` as plain text, never as mathtext; return ``fig``.
+
+    motovert writes no mathtext (see :func:`log_label`), but its titles and labels hold
+    the user's names: a parameter file ``a$x^$.toml`` (a legal file name) made matplotlib
+    parse ``$x^$`` as maths and stop the drawing with a ValueError.  Called on a figure
+    just before it is drawn.
+    """
+    from matplotlib.text import Text
+
+    for text in fig.findobj(Text):
+        text.set_parse_math(False)
+    return fig
 
 
 def log_label(value, _pos=None):

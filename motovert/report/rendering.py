@@ -68,6 +68,9 @@ _SVG_RC = {"svg.fonttype": "none", "svg.hashsalt": "motovert"}
 def _draw(fig, file, dpi):
     import matplotlib
 
+    from motovert.plotting import plain_text
+
+    plain_text(fig)  # a '$' in a name is a character, not mathtext
     with matplotlib.rc_context(_SVG_RC):
         fig.savefig(file, format="svg", dpi=dpi, metadata={"Date": None})
 
