@@ -256,3 +256,43 @@ def test_the_report_draws_a_dollar_as_text():
     fig.add_subplot().set_title("modes of a$x^$.toml")
     svg = base64.b64decode(encode_figure(fig, 72)).decode()
     assert "modes of a$x^$.toml" in svg  # the text as written (svg.fonttype none)
+
+
+# ------------------------------------------------------------ a simulation CSV stays a table
+
+QUARTER_CAR = '''name = "qc"
+ground = "Q"
+nodes = ["S", "U", "P"]
+body = "M_s"
+edges = [
+  {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
+  {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
+  {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = 'z,u"q'},
+  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s", \
+preload = "F_s"},
+  {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", preload = "F_t"},
+  {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "-m_s*g"},
+  {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
+]
+[sets.base]
+m_s = 155.0
+m_u = 22.0
+k_s = 24000.0
+c_s = 1800.0
+k_t = 190000.0
+'''
+
+
+def test_a_simulation_csv_quotes_a_name_with_a_comma(tmp_path, capsys):
+    import csv
+
+    model = tmp_path / "qc.toml"
+    model.write_text(QUARTER_CAR)
+    out = tmp_path / "run.csv"
+    # the coordinate z,u"q split its header cell in two: 27 header cells over 26 columns
+    assert main(["simulate", "--model", str(model), "--road", "bump", "--duration", "0.1",
+                 "--out", str(out)]) == 0
+    capsys.readouterr()
+    header, first = list(csv.reader(out.read_text(encoding="utf-8").splitlines()))[:2]
+    assert len(header) == len(first)
+    assert header[4:6] == ['z,u"q [m]', 'z,u"q_dot [m/s]']

@@ -1,5 +1,6 @@
 """The result of a time simulation: every named output against time, with summaries."""
 
+import csv
 import io
 import math
 from dataclasses import dataclass, field
@@ -313,7 +314,12 @@ class SimulationResult:
         from motovert._files import write_text_file
 
         names = list(self.outputs)
-        header = ",".join(["t [s]"] + [f"{k} [{self.units[k]}]" for k in names])
+        # csv quotes a cell holding a comma or a quote (a graph file's coordinate "z,u"
+        # split its column in two, and every later header was one column off)
+        cells = io.StringIO()
+        csv.writer(cells, lineterminator="").writerow(
+            ["t [s]"] + [f"{k} [{self.units[k]}]" for k in names])
+        header = cells.getvalue()
         data = np.column_stack([self.t] + [self.outputs[k] for k in names])
         text = io.StringIO()
         np.savetxt(text, data, delimiter=",", header=header, comments="", fmt="%.10g")
