@@ -296,3 +296,18 @@ def test_a_simulation_csv_quotes_a_name_with_a_comma(tmp_path, capsys):
     header, first = list(csv.reader(out.read_text(encoding="utf-8").splitlines()))[:2]
     assert len(header) == len(first)
     assert header[4:6] == ['z,u"q [m]', 'z,u"q_dot [m/s]']
+
+
+# ----------------------------------------------------------- a study the machine cannot hold
+
+
+def test_a_library_study_refuses_more_samples_than_memory():
+    from motovert import study
+    from motovert.errors import InputError
+
+    # the command line estimates its memory (--max-memory); the library drew 10**12
+    # samples until the operating system killed the process
+    with pytest.raises(InputError, match=r"number of samples must be <= 10000000 \[-\] \(each "
+                                         r"keeps its metrics in memory, about 200 B\), got "
+                                         r"1000000000000"):
+        study.run_study("quarter_car", vary={"k_s": study.Normal(2e4, 1e3)}, samples=10**12)

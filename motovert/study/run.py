@@ -33,6 +33,10 @@ MODE_FIELDS = ("undamped_frequency_hz", "natural_frequency_hz", "damped_frequenc
 #: Default chunk sizes: the modes of 20 000 sets take ~0.5 s; a ride chunk is smaller, as
 #: each set's response is evaluated on ~4000 frequencies (a chunk is also a Dask task).
 _CHUNK = {"modes": 20_000, "ride": 1_000}
+#: Most samples a study takes: it keeps every sample's metrics (about 200 B: 24 floats),
+#: so ten million are about 2 GB, the command line's default --max-memory; 10**12 samples
+#: were drawn until the operating system killed the process.
+MAX_SAMPLES = 10_000_000
 
 
 def run_study(model, params=None, *, vary, samples, metrics=("modes",), method="random",
@@ -126,6 +130,9 @@ def _check(model, given, params, vary, samples, metrics, method, seed, road_clas
 
     vary = check_vary(model, vary)
     n = check_count(samples, "samples", 1)
+    if n > MAX_SAMPLES:
+        raise InputError(f"number of samples must be <= {MAX_SAMPLES} [-] (each keeps its "
+                         f"metrics in memory, about 200 B), got {n}")
     metrics = _metric_groups(metrics)
     check_choice(method, "sampling method", METHODS)
     seed = new_seed() if seed is None else check_seed(seed)
