@@ -10,7 +10,7 @@ from motovert.errors import InputError, ParameterError
 
 __all__ = ["check_count", "check_real", "check_positive", "check_nonnegative", "check_choice",
            "check_uniform_time", "name_list", "check_speed", "check_frequencies", "check_band",
-           "FREQ_RANGE_HZ"]
+           "FREQ_RANGE_HZ", "check_options"]
 
 
 def _describe(name, label):
@@ -85,6 +85,23 @@ def check_count(n, name, minimum, *, error=InputError):
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
         raise error(f"{name} must be a whole number >= {minimum}, got {n!r}")
     return int(n)
+
+
+def check_options(options, function, taken, what, *, error=InputError):
+    """Refuse a key of ``options`` (``**kwargs`` for ``function``) it does not accept.
+
+    ``taken`` are ``function``'s parameters the caller sets itself (not the user's);
+    ``what`` is ``(noun, whose)`` for the message, e.g. ``("ride option(s)", "of the
+    equivalent linearisation")``.  Without the check, the key was a TypeError from deep
+    inside the computation.
+    """
+    import inspect
+
+    valid = [p for p in inspect.signature(function).parameters if p not in taken]
+    unknown = sorted(str(k) for k in options if k not in valid)
+    if unknown:
+        raise error(f"unknown {what[0]} {', '.join(map(repr, unknown))} {what[1]}; valid: "
+                    f"{', '.join(valid) or 'none'}")
 
 
 def check_choice(value, name, choices, *, error=InputError):

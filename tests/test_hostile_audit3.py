@@ -311,3 +311,22 @@ def test_a_library_study_refuses_more_samples_than_memory():
                                          r"keeps its metrics in memory, about 200 B\), got "
                                          r"1000000000000"):
         study.run_study("quarter_car", vary={"k_s": study.Normal(2e4, 1e3)}, samples=10**12)
+
+
+# ------------------------------------------------------ keyword options a designer never takes
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    # "TypeError: lqr_design() got an unexpected keyword argument 'controllers'"
+    ({"controllers": ["lqr"]}, "unknown option(s) 'controllers' of controller 'lqr'; valid: "
+                               "weights"),
+    ({"controller": "skyhook", "weights": {}}, "unknown option(s) 'weights' of controller "
+                                               "'skyhook'; valid: gain"),
+])
+def test_compare_names_an_option_its_controller_does_not_take(options, message):
+    from motovert.active import compare
+    from motovert.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        compare("quarter_car", **options)
+    assert str(info.value) == message

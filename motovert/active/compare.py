@@ -27,7 +27,7 @@ import control
 import numpy as np
 
 from motovert._defaults import DEFAULT_BUMP as _DEFAULT_BUMP
-from motovert._validate import check_positive, check_real, check_speed
+from motovert._validate import check_options, check_positive, check_real, check_speed
 from motovert.active.hinf import hinf_design
 from motovert.active.hook import (
     as_controller,
@@ -95,6 +95,11 @@ def make_controller(name, model="motorcycle", params=None, *, road_class="C", sp
     model = as_model(model)
     if name not in CONTROLLERS:
         raise InputError(f"unknown controller {name!r}; valid: {', '.join(CONTROLLERS)}")
+    designer = _HOOKS.get(name) or {"lqr": lqr_design, "lqg": lqg_design,
+                                    "hinf": hinf_design}[name]
+    # a misspelt option was "TypeError: lqr_design() got an unexpected keyword argument"
+    check_options(options, designer, ("model", "params", "road_class", "speed", "gd_n0"),
+                  ("option(s)", f"of controller {name!r}"))
     if name in ("skyhook", "groundhook", "semi_active_skyhook", "semi_active_groundhook"):
         system = _HOOKS[name](model, params, **options)
         gains = (np.abs(np.diag(system.D)).tolist() if isinstance(system, control.StateSpace)

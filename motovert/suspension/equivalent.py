@@ -428,16 +428,11 @@ _OWN_RIDE_OPTIONS = ("outputs", "wheelbase", "road_class", "speed", "gd_n0")
 def _check_ride_options(options):
     """Refuse a ``**ride_options`` key that ride_response does not take, or that the
     linearisation sets itself (a TypeError deep in the first iteration otherwise)."""
-    import inspect
-
+    from motovert._validate import check_options
     from motovert.ride import ride_response
 
-    valid = [p for p in inspect.signature(ride_response).parameters
-             if p not in ("system_or_model", "params") + _OWN_RIDE_OPTIONS]
-    unknown = sorted(k for k in options if k not in valid)
-    if unknown:
-        raise InputError(f"unknown ride option(s) {', '.join(map(repr, unknown))} of the "
-                         f"equivalent linearisation; valid: {', '.join(valid)}")
+    check_options(options, ride_response, ("system_or_model", "params") + _OWN_RIDE_OPTIONS,
+                  ("ride option(s)", "of the equivalent linearisation"))
 
 
 def _zero_rms(edges):
