@@ -330,3 +330,16 @@ def test_compare_names_an_option_its_controller_does_not_take(options, message):
     with pytest.raises(InputError) as info:
         compare("quarter_car", **options)
     assert str(info.value) == message
+
+
+def test_simulate_names_an_option_of_the_other_integration():
+    from motovert.errors import InputError
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    # "TypeError: simulate_linear() got an unexpected keyword argument 'rtol'"
+    with pytest.raises(InputError, match=r"^unknown option\(s\) 'rtol' of the linear "
+                                         r"simulation; valid: substeps, check_dt, refine, "
+                                         r"max_memory$"):
+        simulate("quarter_car", road=CosineBump(0.03, 0.5), speed=10.0, duration=0.1,
+                 rtol=1e-3)

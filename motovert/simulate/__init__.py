@@ -130,10 +130,14 @@ def simulate(model, params=None, *, road, speed, duration, dt=1e-3, nonlinear=Fa
     """
     common = dict(road=road, speed=speed, duration=duration, dt=dt, x0=x0, forces=forces,
                   absolute=absolute)
+    from motovert._validate import check_options
+
     if nonlinear:
-        from motovert.simulate.nonlinear import simulate_nonlinear
-
-        return simulate_nonlinear(model, params, **common, **options)
-    from motovert.simulate.linear import simulate_linear
-
-    return simulate_linear(model, params, **common, **options)
+        from motovert.simulate.nonlinear import simulate_nonlinear as run
+    else:
+        from motovert.simulate.linear import simulate_linear as run
+    # rtol without nonlinear=True was "TypeError: simulate_linear() got an unexpected
+    # keyword argument 'rtol'"
+    check_options(options, run, ("model", "params", *common),
+                  ("option(s)", f"of the {'non' if nonlinear else ''}linear simulation"))
+    return run(model, params, **common, **options)
