@@ -343,3 +343,11 @@ def test_simulate_names_an_option_of_the_other_integration():
                                          r"max_memory$"):
         simulate("quarter_car", road=CosineBump(0.03, 0.5), speed=10.0, duration=0.1,
                  rtol=1e-3)
+
+
+def test_a_study_with_no_metric_says_why_it_has_no_histogram(tmp_path, capsys):
+    # every draw beyond the float range fails; the error was "no metrics to plot"
+    err = _one_line(capsys, ["study", "--samples", "4", "--seed", "1", "--vary",
+                             "k_sf=normal:1e308:1e308", "--out", str(tmp_path / "h.png")])
+    assert err.strip().endswith("no metrics to plot: 4 of the 4 samples failed (too extreme "
+                                "for double precision: 4)")

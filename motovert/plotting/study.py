@@ -13,6 +13,10 @@ __all__ = ["study_histograms", "study_scatter"]
 MAX_SCATTER_POINTS = 20_000
 
 
+def _reasons(result):
+    return ", ".join(f"{k}: {n}" for k, n in result.failures().items()) or "none"
+
+
 def _metric_names(result, metrics):
     names = sorted(result.metrics) if metrics is None else (
         [metrics] if isinstance(metrics, str) else list(metrics))
@@ -20,7 +24,8 @@ def _metric_names(result, metrics):
     if unknown or not names:
         raise InputError(f"unknown metric(s) {', '.join(map(repr, unknown))} to plot; valid: "
                          f"{', '.join(sorted(result.metrics))}" if unknown else
-                         "no metrics to plot")
+                         f"no metrics to plot: {result.failed} of the {result.samples} "
+                         f"samples failed ({_reasons(result)})")
     return names
 
 
