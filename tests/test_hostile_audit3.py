@@ -351,3 +351,15 @@ def test_a_study_with_no_metric_says_why_it_has_no_histogram(tmp_path, capsys):
                              "k_sf=normal:1e308:1e308", "--out", str(tmp_path / "h.png")])
     assert err.strip().endswith("no metrics to plot: 4 of the 4 samples failed (too extreme "
                                 "for double precision: 4)")
+
+
+# ------------------------------------------------------------- main() called with a NUL byte
+
+
+@pytest.mark.parametrize("argv", [["modes", "--model", "a\x00b.toml"],
+                                  ["report", "--out", "a\x00b"]])
+def test_an_argument_with_a_nul_is_bad_input(capsys, argv):
+    # no shell can pass one, main([...]) can: "internal error: ValueError: embedded null
+    # byte" (exit 70)
+    err = _one_line(capsys, argv)
+    assert f"argument 3 ({argv[2]!r}) holds a NUL character" in err and "\x00" not in err

@@ -184,6 +184,11 @@ def _run(argv, prog):
 
     from motovert.errors import MotovertError
 
+    nul = next((i for i, a in enumerate(argv, start=1) if "\x00" in a), None)
+    if nul is not None:  # only main([...]) can pass one; os.stat() then raised ValueError
+        say(_one_line(f"{prog}: error: argument {nul} ({argv[nul - 1]!r:.60}) holds a NUL "
+                      "character, which no value or file name can hold"))
+        return EXIT_INPUT
     try:
         parser = build_parser()
         args = parser.parse_args(_protect_negative_numbers(argv))
