@@ -363,3 +363,23 @@ def test_an_argument_with_a_nul_is_bad_input(capsys, argv):
     # byte" (exit 70)
     err = _one_line(capsys, argv)
     assert f"argument 3 ({argv[2]!r}) holds a NUL character" in err and "\x00" not in err
+
+
+# ------------------------------------------------------------- a graph too large to formulate
+
+
+@pytest.mark.parametrize(("spec", "message"), [
+    # 300 000 declared nodes: declared in quadratic time, it never finished
+    ({"ground": "Q", "nodes": [f"n{i}" for i in range(300_000)]},
+     "a graph spec holds at most 500 nodes besides the ground [-] (its symbolic formulation "
+     "grows faster than the graph: 1000 edges take a minute), got 300000"),
+    # a chain of 500 masses (1001 edges) took a minute for its modes; a 4 MiB file hours
+    ({"ground": "Q", "edges": [{}] * 1001}, "a graph spec holds at most 500 edges [-]"),
+])
+def test_a_graph_spec_too_large_to_formulate_is_refused(spec, message):
+    from motovert.errors import GraphError
+    from motovert.graph import LinearGraph
+
+    with pytest.raises(GraphError) as info:
+        LinearGraph.from_dict(spec)
+    assert message in str(info.value)

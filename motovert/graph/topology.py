@@ -39,6 +39,13 @@ from motovert.graph.elements import (
 __all__ = ["LinearGraph", "Tree"]
 
 
+#: Most edges a graph spec (a file or a mapping) may hold: the built-in motorcycles have
+#: 16 to 32.  Formulating the graph in sympy grows faster than its size (a chain of 500
+#: masses, 1001 edges, took a minute for its modes), so a 4 MiB file of 30 000 edges
+#: would have run for hours.
+MAX_SPEC_EDGES = 500
+
+
 def _spec_list(spec, key, what):
     """``spec[key]`` as a list (missing: empty), or a GraphError if it is not a list."""
     value = spec.get(key, ())
@@ -224,8 +231,17 @@ class LinearGraph:
         if not isinstance(name, str):
             raise GraphError(f"the graph's name must be a string, got {name!r:.60}")
         nodes = _spec_list(spec, "nodes", "node names")
+        edges = _spec_list(spec, "edges", "edge tables")
+        # a connected graph of n edges has at most n + 1 nodes (with the ground); the
+        # nodes were also declared in quadratic time (300 000 of them never finished)
+        for count, most, what in ((len(edges), MAX_SPEC_EDGES, "edges"),
+                                  (len(nodes), MAX_SPEC_EDGES, "nodes besides the ground")):
+            if count > most:
+                raise GraphError(f"a graph spec holds at most {most} {what} [-] (its symbolic "
+                                 "formulation grows faster than the graph: 1000 edges take a "
+                                 f"minute), got {count}")
         graph = cls(ground, nodes=nodes, name=name)
-        for i, raw in enumerate(_spec_list(spec, "edges", "edge tables")):
+        for i, raw in enumerate(edges):
             graph.add(_edge_from_mapping(raw, i, cls.element_types))
         return graph
 
