@@ -383,3 +383,13 @@ def test_a_graph_spec_too_large_to_formulate_is_refused(spec, message):
     with pytest.raises(GraphError) as info:
         LinearGraph.from_dict(spec)
     assert message in str(info.value)
+
+
+def test_a_graph_file_set_name_that_would_rewrite_the_terminal_is_refused(tmp_path, capsys):
+    path = tmp_path / "qc.toml"
+    path.write_text(QUARTER_CAR.replace("'z,u\"q'", '"z_u"')
+                    .replace("[sets.base]", '[sets."b\\u001b[31m"]'))
+    # "modes of qc (b<ESC>[31m)" headed the table and turned the terminal red
+    err = _one_line(capsys, ["modes", "--model", str(path)])
+    assert ("model 'qc': a parameter set name must be printable text of at most 200 "
+            "characters (no newlines or control characters), got 'b\\x1b[31m'") in err

@@ -362,6 +362,11 @@ def _sets(schema, sets, default_set):
                              f"parameter sets, got {sets!r}")
     built = {}
     for set_name, values in sets.items():
+        if not str(set_name).isprintable() or len(str(set_name)) > MAX_NAME_CHARS:
+            # it heads every table, like the model's name (ESC [31m recoloured the terminal)
+            raise ParameterError(f"model {schema.model!r}: a parameter set name must be "
+                                 f"printable text of at most {MAX_NAME_CHARS} characters (no "
+                                 f"newlines or control characters), got {set_name!r:.80}")
         if not isinstance(values, Mapping):
             raise ParameterError(f"model {schema.model!r}: parameter set {set_name!r} must "
                                  f"be a table of KEY = value, got {values!r}")
