@@ -393,3 +393,23 @@ def test_a_graph_file_set_name_that_would_rewrite_the_terminal_is_refused(tmp_pa
     err = _one_line(capsys, ["modes", "--model", str(path)])
     assert ("model 'qc': a parameter set name must be printable text of at most 200 "
             "characters (no newlines or control characters), got 'b\\x1b[31m'") in err
+
+
+# ------------------------------------------------- an invalid result says so in its figure
+
+
+def test_the_figure_of_an_invalid_linear_run_says_so():
+    from motovert.profiles import CosineBump
+    from motovert.simulate import simulate
+
+    # the text, the JSON and the report said INVALID; --out FILE.png only shaded the
+    # lift-off, a figure that looked like a result
+    run = simulate("motorcycle", road=CosineBump(0.03, 0.5, x0=1.0), speed=20.0,
+                   duration=0.3)
+    assert not run.valid
+    title = run.plot()._suptitle.get_text()
+    assert title.endswith(f"\nINVALID past t = {run.first_lift_off_time:.4f} s: a tyre lifts "
+                          "off, which the linear model cannot represent")
+    valid = simulate("motorcycle", road=CosineBump(0.001, 0.5, x0=1.0), speed=20.0,
+                     duration=0.3)
+    assert valid.valid and "INVALID" not in valid.plot()._suptitle.get_text()

@@ -117,11 +117,17 @@ def simulation_plot(result, fig=None, *, compare=None, ax=None):
         if compare is not None else kind
     title = (f"{result.model} ({result.params}): {kinds}, {road} road at "
              f"{result.speed:g} m/s ({what})")
+    # the figure says what the text, the JSON and the report say: past a lift-off the
+    # linear run is no result (its shading only said where a tyre lifted)
+    for run in (r for r in (result, compare) if r is not None and not r.valid):
+        title += (f"\nINVALID past t = {run.first_lift_off_time:.4f} s: a tyre lifts off, "
+                  "which the linear model cannot represent")
     if not own_layout:
         axes[0].set_title(f"{title}\n{axes[0].get_title()}", fontsize="small")
         return fig
     fig.suptitle(title, fontsize="medium")
     height = fig.get_figheight()
-    fig.subplots_adjust(left=0.1, right=0.97, top=1 - 0.55 / height, bottom=0.5 / height,
+    top = 0.55 + 0.2 * title.count("\n")  # [in] room for each line of the title
+    fig.subplots_adjust(left=0.1, right=0.97, top=1 - top / height, bottom=0.5 / height,
                         hspace=0.3)
     return fig
