@@ -407,9 +407,9 @@ def test_the_figure_of_an_invalid_linear_run_says_so():
     run = simulate("motorcycle", road=CosineBump(0.03, 0.5, x0=1.0), speed=20.0,
                    duration=0.3)
     assert not run.valid
-    title = run.plot()._suptitle.get_text()
+    title = run.plot().get_suptitle()
     assert title.endswith(f"\nINVALID past t = {run.first_lift_off_time:.4f} s: a tyre lifts "
                           "off, which the linear model cannot represent")
     valid = simulate("motorcycle", road=CosineBump(0.001, 0.5, x0=1.0), speed=20.0,
                      duration=0.3)
-    assert valid.valid and "INVALID" not in valid.plot()._suptitle.get_text()
+    assert valid.valid and "INVALID" not in valid.plot().get_suptitle()
