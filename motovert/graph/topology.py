@@ -26,15 +26,24 @@ from motovert._files import GRAPH_FILE_MAX_BYTES, read_text_file
 from motovert.errors import GraphError, InputError
 from motovert.graph.elements import (
     ELEMENT_TYPES,
+    NAME_RULE,
     Body,
     Element,
     ForceDriver,
     Mass,
     MotionDriver,
     RigidArm,
+    is_name,
 )
 
 __all__ = ["LinearGraph", "Tree"]
+
+
+#: Most edges a graph spec (a file or a mapping) may hold: the built-in motorcycles have
+#: 16 to 32.  Formulating the graph in sympy grows faster than its size (a chain of 500
+#: masses, 1001 edges, took a minute for its modes), so a 4 MiB file of 30 000 edges
+#: would have run for hours.
+MAX_SPEC_EDGES = 500
 
 
 def _spec_list(spec, key, what):
@@ -121,8 +130,9 @@ class LinearGraph:
     """
 
     def __init__(self, ground, nodes=(), edges=(), name=""):
-        if not isinstance(ground, str) or not ground:
-            raise GraphError(f"the ground node must be a non-empty name, got {ground!r}")
+        if not is_name(ground):
+            raise GraphError(f"the ground node must be a non-empty name, got {ground!r:.60} "
+                             f"{NAME_RULE}")
         self.ground = ground
         self.name = name
         self._nodes = [ground]
@@ -135,8 +145,8 @@ class LinearGraph:
     # -- building ---------------------------------------------------------------------------
     def add_node(self, node):
         """Declare a node; return ``self`` so calls chain."""
-        if not isinstance(node, str) or not node:
-            raise GraphError(f"a node needs a non-empty name, got {node!r}")
+        if not is_name(node):
+            raise GraphError(f"a node needs a non-empty name, got {node!r:.60} {NAME_RULE}")
         if node in self._nodes:
             raise GraphError(f"node {node!r} is declared twice")
         self._nodes.append(node)
@@ -221,8 +231,17 @@ class LinearGraph:
         if not isinstance(name, str):
             raise GraphError(f"the graph's name must be a string, got {name!r:.60}")
         nodes = _spec_list(spec, "nodes", "node names")
+        edges = _spec_list(spec, "edges", "edge tables")
+        # a connected graph of n edges has at most n + 1 nodes (with the ground); the
+        # nodes were also declared in quadratic time (300 000 of them never finished)
+        for count, most, what in ((len(edges), MAX_SPEC_EDGES, "edges"),
+                                  (len(nodes), MAX_SPEC_EDGES, "nodes besides the ground")):
+            if count > most:
+                raise GraphError(f"a graph spec holds at most {most} {what} [-] (its symbolic "
+                                 "formulation grows faster than the graph: 1000 edges take a "
+                                 f"minute), got {count}")
         graph = cls(ground, nodes=nodes, name=name)
-        for i, raw in enumerate(_spec_list(spec, "edges", "edge tables")):
+        for i, raw in enumerate(edges):
             graph.add(_edge_from_mapping(raw, i, cls.element_types))
         return graph
 
