@@ -6,6 +6,8 @@ control characters on the terminal or a user's file replaced; now it is bad inpu
 refused in one line that names the culprit, its unit and the valid range.
 """
 
+import json
+
 import pytest
 
 from motovert.cli import main
@@ -413,3 +415,17 @@ def test_the_figure_of_an_invalid_linear_run_says_so():
     valid = simulate("motorcycle", road=CosineBump(0.001, 0.5, x0=1.0), speed=20.0,
                      duration=0.3)
     assert valid.valid and "INVALID" not in valid.plot().get_suptitle()
+
+
+def test_control_characters_in_a_name_are_escaped_on_standard_output(tmp_path, capsys):
+    # the set is named after its file: a stem holding ESC [2J (clear the screen) went raw
+    # into the table headings on the terminal
+    path = tmp_path / "set\x1b[2J.toml"
+    path.write_text(_sport_bike())
+    assert main(["modes", "--params", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "set\\x1b[2J" in out and "\x1b" not in out
+    assert main(["modes", "--params", str(path), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "\x1b" not in text  # JSON writes it \u001b, and it reads back as itself
+    assert json.loads(text)["params"] == "set\x1b[2J.toml"

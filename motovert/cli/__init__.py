@@ -16,6 +16,7 @@ Never a traceback.  Numeric warnings (``RuntimeWarning``: overflow, invalid valu
 errors on the command line; other warnings are printed as one line each.
 """
 
+import contextlib
 import os
 import sys
 
@@ -167,6 +168,26 @@ def _one_line(text, limit=400):
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
+#: C0 controls but newline and tab, DEL and the C1 controls, escaped on standard output:
+#: a name from a file (a parameter file's stem, a table heading) holding an ESC sequence
+#: would recolour or clear the terminal.  JSON escapes them already.
+_CONTROLS = {c: repr(chr(c))[1:-1] for c in (*range(0x20), 0x7F, *range(0x80, 0xA0))
+             if c not in (0x09, 0x0A)}
+
+
+class _EscapingStream:
+    """``stream`` with :data:`_CONTROLS` written escaped (everything else passed on)."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text):
+        return self._stream.write(text.translate(_CONTROLS))
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
 def _given(argv):
     """The options the user gave with their values, for a numeric failure's message."""
     shown = [t.strip() for t in argv if t not in SUBCOMMANDS and t != "--json"]
@@ -206,7 +227,8 @@ def _run(argv, prog):
             pending.append(text)
 
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), \
+                contextlib.redirect_stdout(_EscapingStream(sys.stdout)):
             warnings.simplefilter("error", RuntimeWarning)
             warnings.showwarning = show
             args.run(args)
