@@ -429,3 +429,30 @@ def test_control_characters_in_a_name_are_escaped_on_standard_output(tmp_path, c
     text = capsys.readouterr().out
     assert "\x1b" not in text  # JSON writes it \u001b, and it reads back as itself
     assert json.loads(text)["params"] == "set\x1b[2J.toml"
+
+
+def test_a_dollar_in_a_set_name_draws_as_text_in_a_library_users_figure(tmp_path):
+    # the CLI and the report draw every text plain; a user who saves a result's figure
+    # themselves met mathtext in the titles that name the set: "a$x^$" stopped savefig
+    import io
+
+    from motovert.frequency import transmissibility
+    from motovert.modal import modal_analysis
+    from motovert.models import get_model
+    from motovert.plotting import mode_shape_vehicle_plot, pole_map_plot, vehicle_geometry
+    from motovert.profiles import CosineBump
+    from motovert.ride import ride_response
+    from motovert.simulate import simulate
+
+    path = tmp_path / "a$x^$.toml"
+    path.write_text(_sport_bike())
+    modes = modal_analysis("motorcycle", str(path))
+    figures = [modes.plot(), pole_map_plot(modes),
+               mode_shape_vehicle_plot(modes, vehicle_geometry(get_model("motorcycle"),
+                                                               str(path))),
+               transmissibility("motorcycle", str(path)).plot(),
+               ride_response("motorcycle", str(path)).plot(),
+               simulate("motorcycle", str(path), road=CosineBump(0.01, 0.5), speed=10.0,
+                        duration=0.5).plot()]
+    for fig in figures:
+        fig.savefig(io.BytesIO(), format="png")  # was: ValueError from the mathtext parser

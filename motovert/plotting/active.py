@@ -132,7 +132,7 @@ def comparison_plot(result, output="acc_s", fig=None, *, ax=None):
     pole_plot(result, ax=axes[3])
     if not own_layout:
         return fig
-    fig.suptitle(f"{result.controller} on {result.model} ({result.params})")
+    fig.suptitle(f"{result.controller} on {result.model} ({result.params})", parse_math=False)
     # Fixed margins: tight_layout would draw every log axis once more (slow, see the report).
     fig.subplots_adjust(left=0.08, right=0.97, top=0.92, bottom=0.14, wspace=0.28, hspace=0.5)
     return fig

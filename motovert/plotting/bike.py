@@ -209,7 +209,7 @@ def mode_shape_bike_plot(result, params, ax=None, *, fraction=MODE_FRACTION):
         axes = list(fig.subplots(rows, min(n, 2), squeeze=False).ravel())
         fig.suptitle(f"mode shapes of {result.model} ({result.params}), front to the right; "
                      f"grey dashed: static; largest point displacement drawn "
-                     f"{fraction:.0%} of the wheelbase", fontsize="medium")
+                     f"{fraction:.0%} of the wheelbase", fontsize="medium", parse_math=False)
     else:
         axes = list(np.ravel(np.asarray(ax, dtype=object)))
         if len(axes) < n:

@@ -152,5 +152,5 @@ def bode_plot(result, outputs=None, inputs=None, *, phase=True, db=False, wrap_p
     title = f"{result.model}" + (f" ({result.params})" if result.params else "")
     if result.speed is not None:
         title += f", single road at V = {result.speed:g} m/s"
-    axes[0].set_title(title)
+    axes[0].set_title(title, parse_math=False)
     return fig

@@ -79,5 +79,5 @@ def graph_plot(graph, positions=None, tree=None, ax=None):
     ax.set_ylim(min(ys) - 0.5, max(ys) + 0.5)
     ax.set_aspect("equal")
     ax.axis("off")
-    ax.set_title(f"linear graph of {graph.name or 'the system'}")
+    ax.set_title(f"linear graph of {graph.name or 'the system'}", parse_math=False)
     return fig

@@ -38,7 +38,7 @@ def mode_shape_plot(result, ax=None):
     ax.set_xticks(x, coords)
     ax.axhline(0, color="k", lw=0.5)
     ax.set_ylabel("normalised shape [-]")
-    ax.set_title(f"mode shapes: {result.model} ({result.params})")
+    ax.set_title(f"mode shapes: {result.model} ({result.params})", parse_math=False)
     ax.legend(fontsize="small")
     return fig
 
@@ -194,7 +194,7 @@ def mode_shape_vehicle_plot(result, geometry, fig=None, *, ax=None):
     if not own_layout:
         return fig
     fig.suptitle(f"mode shapes of {result.model} ({result.params}), side view, front to the "
-                 "right; grey dashed: static", fontsize="medium")
+                 "right; grey dashed: static", fontsize="medium", parse_math=False)
     return fig
 
 
@@ -252,7 +252,7 @@ def pole_map_plot(result, ax=None):
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlabel("real part [rad/s]")
     ax.set_ylabel("imaginary part [rad/s]")
-    ax.set_title(f"poles of {result.model} ({result.params})")
+    ax.set_title(f"poles of {result.model} ({result.params})", parse_math=False)
     ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0)
     return fig

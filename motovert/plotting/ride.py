@@ -106,7 +106,8 @@ def psd_plot(result, outputs=None, *, band_hz=None, road=False, weighting=False,
         axes[-1].set_xlim(*band_hz)
     axes[-1].set_xlabel("frequency [Hz]")
     axes[0].set_title(f"{result.model}: ISO 8608 road {result.road_class or ''} "
-                      f"(Gd(n0) = {result.gd_n0:.3g} m^3), V = {result.speed:g} m/s")
+                      f"(Gd(n0) = {result.gd_n0:.3g} m^3), V = {result.speed:g} m/s",
+                      parse_math=False)
     return fig
 
 
@@ -163,7 +164,7 @@ def sweep_plot(result, metric="weighted_acc_wk", *, ax=None):
         ax.yaxis.set_major_formatter(mt.FuncFormatter(log_label))  # plain text, no mathtext
     ax.set_xlabel("speed V [m/s]")
     ax.set_ylabel(label)
-    ax.set_title(f"{result.model}: {metric} over speed and road")
+    ax.set_title(f"{result.model}: {metric} over speed and road", parse_math=False)
     ax.grid(True, which="major", lw=0.4)
     ax.legend(fontsize="small")
     return fig

@@ -123,9 +123,9 @@ def simulation_plot(result, fig=None, *, compare=None, ax=None):
         title += (f"\nINVALID past t = {run.first_lift_off_time:.4f} s: a tyre lifts off, "
                   "which the linear model cannot represent")
     if not own_layout:
-        axes[0].set_title(f"{title}\n{axes[0].get_title()}", fontsize="small")
+        axes[0].set_title(f"{title}\n{axes[0].get_title()}", fontsize="small", parse_math=False)
         return fig
-    fig.suptitle(title, fontsize="medium")
+    fig.suptitle(title, fontsize="medium", parse_math=False)
     height = fig.get_figheight()
     top = 0.55 + 0.2 * title.count("\n")  # [in] room for each line of the title
     fig.subplots_adjust(left=0.1, right=0.97, top=1 - top / height, bottom=0.5 / height,

@@ -72,7 +72,7 @@ def study_histograms(result, metrics=None, *, bins=40, fig=None):
         ax.set_title(name, fontsize=9)
         ax.set_ylabel("samples")
     fig.suptitle(f"{result.model}: {result.samples} samples ({result.method}), "
-                 f"{result.failed} failed", fontsize=10)
+                 f"{result.failed} failed", fontsize=10, parse_math=False)
     return fig
 
 

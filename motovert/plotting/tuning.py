@@ -42,7 +42,8 @@ def sensitivity_plot(result, ax=None):
                 color="white" if abs(v) > 0.6 * limit else "black")
     fig.colorbar(image, ax=ax, label="elasticity d ln y / d ln p [-]")
     ax.set_title(f"sensitivities of {result.model} ({result.params})\nride on ISO 8608 "
-                 f"road {result.road_class} at {result.speed:g} m/s", fontsize="medium")
+                 f"road {result.road_class} at {result.speed:g} m/s", fontsize="medium",
+                 parse_math=False)
     return fig
 
 
@@ -70,7 +71,7 @@ def pareto_plot(result, ax=None):
     ax.set_xlabel("tyre-load ratio max sigma_F / F_static [-]")
     ax.set_ylabel("ISO 2631 a_w (Wk) [m/s^2]")
     ax.set_title(f"setup of {result.model} ({', '.join(result.vary)}): road "
-                 f"{result.road_class}, {result.speed:g} m/s", fontsize="medium")
+                 f"{result.road_class}, {result.speed:g} m/s", fontsize="medium", parse_math=False)
     ax.grid(True, lw=0.4)
     ax.legend(fontsize="small")
     return fig
