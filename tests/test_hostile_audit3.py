@@ -9,6 +9,7 @@ refused in one line that names the culprit, its unit and the valid range.
 import json
 
 import pytest
+from test_hostile_audit2 import GRAPH
 
 from motovert.cli import main
 
@@ -262,34 +263,15 @@ def test_the_report_draws_a_dollar_as_text():
 
 # ------------------------------------------------------------ a simulation CSV stays a table
 
-QUARTER_CAR = '''name = "qc"
-ground = "Q"
-nodes = ["S", "U", "P"]
-body = "M_s"
-edges = [
-  {name = "N", type = "motion_driver", tail = "Q", head = "P", input = "road"},
-  {name = "M_s", type = "mass", tail = "Q", head = "S", m = "m_s", coordinate = "z_s"},
-  {name = "M_u", type = "mass", tail = "Q", head = "U", m = "m_u", coordinate = 'z,u"q'},
-  {name = "K_s", type = "spring_damper", tail = "U", head = "S", k = "k_s", c = "c_s", \
-preload = "F_s"},
-  {name = "K_t", type = "tire", tail = "P", head = "U", k = "k_t", preload = "F_t"},
-  {name = "W_s", type = "force_driver", tail = "Q", head = "S", value = "-m_s*g"},
-  {name = "W_u", type = "force_driver", tail = "Q", head = "U", value = "-m_u*g"},
-]
-[sets.base]
-m_s = 155.0
-m_u = 22.0
-k_s = 24000.0
-c_s = 1800.0
-k_t = 190000.0
-'''
+#: Round 2's quarter-car graph file, its weight and body mass filled in.
+QUARTER_CAR = GRAPH.replace("WEIGHT", "-m_s*g").replace("MASS", "155.0")
 
 
 def test_a_simulation_csv_quotes_a_name_with_a_comma(tmp_path, capsys):
     import csv
 
     model = tmp_path / "qc.toml"
-    model.write_text(QUARTER_CAR)
+    model.write_text(QUARTER_CAR.replace('coordinate = "z_u"', 'coordinate = \'z,u"q\''))
     out = tmp_path / "run.csv"
     # the coordinate z,u"q split its header cell in two: 27 header cells over 26 columns
     assert main(["simulate", "--model", str(model), "--road", "bump", "--duration", "0.1",
@@ -389,8 +371,7 @@ def test_a_graph_spec_too_large_to_formulate_is_refused(spec, message):
 
 def test_a_graph_file_set_name_that_would_rewrite_the_terminal_is_refused(tmp_path, capsys):
     path = tmp_path / "qc.toml"
-    path.write_text(QUARTER_CAR.replace("'z,u\"q'", '"z_u"')
-                    .replace("[sets.base]", '[sets."b\\u001b[31m"]'))
+    path.write_text(QUARTER_CAR.replace("[sets.base]", '[sets."b\\u001b[31m"]'))
     # "modes of qc (b<ESC>[31m)" headed the table and turned the terminal red
     err = _one_line(capsys, ["modes", "--model", str(path)])
     assert ("model 'qc': a parameter set name must be printable text of at most 200 "
