@@ -213,8 +213,15 @@ def _stem(path):
     return Path(path).stem
 
 
-#: Longest model name [characters]: it heads every table, figure title and message.
+#: Longest model or set name [characters]: it heads every table, figure title and message.
 MAX_NAME_CHARS = 200
+
+
+def _fits_a_heading(name):
+    """True for printable text of at most :data:`MAX_NAME_CHARS` characters: a newline or
+    an escape sequence (ESC [31m) in a name that heads every table would rewrite the
+    user's terminal."""
+    return name.isprintable() and len(name) <= MAX_NAME_CHARS
 
 
 def _check_name(name):
@@ -222,9 +229,7 @@ def _check_name(name):
 
     if not isinstance(name, str) or not name.strip():
         raise GraphError(f"a model name must be a non-empty string, got {name!r}")
-    if not name.isprintable() or len(name) > MAX_NAME_CHARS:
-        # it heads every table and message: a newline or an escape sequence (ESC [31m)
-        # would rewrite the user's terminal
+    if not _fits_a_heading(name):
         raise GraphError(f"a model name must be printable text of at most {MAX_NAME_CHARS} "
                          f"characters (no newlines or control characters), got {name!r:.80}")
     if name in MODELS:
@@ -362,8 +367,7 @@ def _sets(schema, sets, default_set):
                              f"parameter sets, got {sets!r}")
     built = {}
     for set_name, values in sets.items():
-        if not str(set_name).isprintable() or len(str(set_name)) > MAX_NAME_CHARS:
-            # it heads every table, like the model's name (ESC [31m recoloured the terminal)
+        if not _fits_a_heading(str(set_name)):
             raise ParameterError(f"model {schema.model!r}: a parameter set name must be "
                                  f"printable text of at most {MAX_NAME_CHARS} characters (no "
                                  f"newlines or control characters), got {set_name!r:.80}")
