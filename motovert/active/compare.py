@@ -100,21 +100,16 @@ def make_controller(name, model="motorcycle", params=None, *, road_class="C", sp
     # a misspelt option was "TypeError: lqr_design() got an unexpected keyword argument"
     check_options(options, designer, ("model", "params", "road_class", "speed", "gd_n0"),
                   ("option(s)", f"of controller {name!r}"))
-    if name in ("skyhook", "groundhook", "semi_active_skyhook", "semi_active_groundhook"):
-        system = _HOOKS[name](model, params, **options)
+    if name in _HOOKS:
+        system = designer(model, params, **options)
         gains = (np.abs(np.diag(system.D)).tolist() if isinstance(system, control.StateSpace)
                  else None)
         return system, {"kind": name, "gain": options.get("gain"),
                         "gains_n_s_m": gains if gains is None else
                         dict(zip(system.output_labels, gains, strict=True))}
-    if name == "lqr":
-        design = lqr_design(model, params, **options)
-    elif name == "lqg":
-        design = lqg_design(model, params, road_class=road_class, speed=speed, gd_n0=gd_n0,
-                            **options)
-    else:
-        design = hinf_design(model, params, road_class=road_class, speed=speed, gd_n0=gd_n0,
-                             **options)
+    # lqr weighs the states; lqg and hinf shape their noise by the road
+    road = {} if name == "lqr" else {"road_class": road_class, "speed": speed, "gd_n0": gd_n0}
+    design = designer(model, params, **road, **options)
     return design.controller, design.to_dict()
 
 
